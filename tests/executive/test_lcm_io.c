@@ -68,11 +68,18 @@ int main(void)
     lcm_t *peer = lcm_create(url);
     CHECK(peer != NULL, "peer lcm_create");
     if (!peer || !g_io.lcm) {
+        if (peer) lcm_destroy(peer);
+        lcm_io_close(&g_io);
         tap_end();
         return tap_done();
     }
-    ur5e_msgs_executive_status_t_subscribe(peer, LCM_IO_CHANNEL_STATUS, on_status, NULL);
-    ur5e_msgs_joint_state_t_subscribe(peer, LCM_IO_CHANNEL_JOINT_STATE, on_js, NULL);
+    /* The typed subscriptions are allocated by the generated code: each is
+     * released by its _unsubscribe (lcm_destroy frees only LCM's own part). */
+    ur5e_msgs_executive_status_t_subscription_t *sub_status =
+        ur5e_msgs_executive_status_t_subscribe(peer, LCM_IO_CHANNEL_STATUS, on_status, NULL);
+    ur5e_msgs_joint_state_t_subscription_t *sub_js =
+        ur5e_msgs_joint_state_t_subscribe(peer, LCM_IO_CHANNEL_JOINT_STATE, on_js, NULL);
+    CHECK(sub_status != NULL && sub_js != NULL, "peer subscriptions");
 
     send_cmd(peer, UR5E_MSGS_EXECUTIVE_COMMAND_T_CMD_PAUSE, 7, "bench-operator-with-a-long-name-that-is-truncated-at-63-chars-xxxxxxxx");
     pump(peer, 300);
@@ -128,6 +135,9 @@ int main(void)
           "status: n %d state %d plan '%s' fault '%s'", g_rx_status_n, g_rx_status.state, g_rx_plan, g_rx_fault);
     CHECK(g_rx_js_n == 1 && g_rx_js.tick == 99 && g_rx_js.position_cmd[5] == -1.25 && g_rx_js.gripper_status == 6,
           "joint state: n %d tick %lld", g_rx_js_n, (long long)g_rx_js.tick);
+    /* Teardown in reverse order of creation. */
+    if (sub_js) CHECK(ur5e_msgs_joint_state_t_unsubscribe(peer, sub_js) == 0, "unsubscribe joint state");
+    if (sub_status) CHECK(ur5e_msgs_executive_status_t_unsubscribe(peer, sub_status) == 0, "unsubscribe status");
     tap_end();
     lcm_destroy(peer);
     lcm_io_close(&g_io);
