@@ -133,6 +133,7 @@ int exec_core_init(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *traj, do
         c->limits.q_max_rad[j] = UR5E_JOINT_MAX_RAD[j];
         c->limits.qd_max_rad_s[j] = UR5E_JOINT_VEL_LIMIT_RAD_S;
         c->limits.qdd_max_rad_s2[j] = UR5E_JOINT_ACC_LIMIT_RAD_S2;
+        c->limits.following_max_rad[j] = EXEC_FOLLOWING_BOUND_RAD;
     }
     c->limits.grip_width_max_m = gp.width_max_m;
     c->limits.grip_rot_max_rad = gp.rot_limit_rad;
@@ -425,31 +426,31 @@ static void run_plan(exec_core_t *c, const exec_feedback_t *fb, exec_setpoint_t 
     if (c->seg >= c->plan->num_segments && c->fsm.state == FSM_RUNNING) (void)fsm_event(&c->fsm, FSM_EV_FINISHED);
 }
 
-int exec_limit_layer(const exec_limits_t *lim, const exec_setpoint_t *prev, const exec_setpoint_t *sp, double dt,
-                     char *why, int why_len)
+int exec_limit_layer(const exec_limits_t *lim, const exec_setpoint_t *prev, const exec_setpoint_t *sp,
+                     const double *q_meas_rad, double dt, char *why, int why_len)
 {
     const double tol = 1.0 + EXEC_LIMIT_CHECK_REL_TOL;
     for (int j = 0; j < UR5E_DOF; j++) {
         if (!isfinite(sp->q_rad[j]) || !isfinite(sp->qd_rad_s[j])) {
             snprintf(why, (size_t)why_len, "joint %d setpoint not finite", j + 1);
-            return -1;
+            return EXEC_LIMIT_REFUSED;
         }
         if (sp->q_rad[j] < lim->q_min_rad[j] || sp->q_rad[j] > lim->q_max_rad[j]) {
             snprintf(why, (size_t)why_len, "joint %d setpoint %.6f rad outside [%.6f, %.6f]", j + 1, sp->q_rad[j],
                      lim->q_min_rad[j], lim->q_max_rad[j]);
-            return -1;
+            return EXEC_LIMIT_REFUSED;
         }
         double v = (sp->q_rad[j] - prev->q_rad[j]) / dt;
         if (fabs(v) > lim->qd_max_rad_s[j] * tol) {
             snprintf(why, (size_t)why_len, "joint %d velocity %.6f rad/s over the limit %.6f", j + 1, v,
                      lim->qd_max_rad_s[j]);
-            return -1;
+            return EXEC_LIMIT_REFUSED;
         }
         double a = (v - prev->qd_rad_s[j]) / dt;
         if (fabs(a) > lim->qdd_max_rad_s2[j] * tol) {
             snprintf(why, (size_t)why_len, "joint %d acceleration %.6f rad/s^2 over the limit %.6f", j + 1, a,
                      lim->qdd_max_rad_s2[j]);
-            return -1;
+            return EXEC_LIMIT_REFUSED;
         }
     }
     if (!isfinite(sp->grip_width_m) || !isfinite(sp->grip_rotation_rad) || !isfinite(sp->grip_force_n) ||
@@ -457,14 +458,60 @@ int exec_limit_layer(const exec_limits_t *lim, const exec_setpoint_t *prev, cons
         fabs(sp->grip_rotation_rad) > lim->grip_rot_max_rad + 1e-12 || sp->grip_force_n < 0.0) {
         snprintf(why, (size_t)why_len, "gripper setpoint out of range (width %.6f m, rotation %.6f rad)",
                  sp->grip_width_m, sp->grip_rotation_rad);
-        return -1;
+        return EXEC_LIMIT_REFUSED;
     }
-    return 0;
+    /* Last: the arm is not following (blocked, or a servo that lost track): the
+     * last setpoint that left vs the measurement, so that the bound does not
+     * depend on the rate (the new setpoint is a tick of motion further). A
+     * non-finite measurement fails the check as well. */
+    for (int j = 0; q_meas_rad != NULL && j < UR5E_DOF; j++) {
+        double e = fabs(prev->q_rad[j] - q_meas_rad[j]);
+        if (!(e <= lim->following_max_rad[j])) {
+            snprintf(why, (size_t)why_len,
+                     "joint %d following error %.6f rad over the bound %.6f (commanded %.6f, measured %.6f)", j + 1, e,
+                     lim->following_max_rad[j], prev->q_rad[j], q_meas_rad[j]);
+            return EXEC_LIMIT_FOLLOWING;
+        }
+    }
+    return EXEC_LIMIT_OK;
+}
+
+/* Measured joint speed of a fresh feedback set: the larger of the velocity
+ * frames (25 Hz: may be up to 40 ms old) and the difference to the previous
+ * fresh set's positions (every set, quantized by the bus's position step). */
+static void update_measured_speed(exec_core_t *c, const exec_feedback_t *fb)
+{
+    if (!fb->valid || !fb->fresh) return;
+    double v = 0.0;
+    for (int j = 0; j < UR5E_DOF; j++)
+        if (!(fabs(fb->qd_rad_s[j]) <= v)) v = fabs(fb->qd_rad_s[j]);
+    uint16_t sets = (uint16_t)(fb->counter - c->meas_counter_prev);
+    if (c->have_meas_prev && sets > 0) {
+        for (int j = 0; j < UR5E_DOF; j++) {
+            double d = fabs(fb->q_rad[j] - c->meas_q_prev_rad[j]) / ((double)sets * c->dt);
+            if (!(d <= v)) v = d;   /* NaN propagates: never "at rest" */
+        }
+    }
+    c->meas_speed_rad_s = v;
+    memcpy(c->meas_q_prev_rad, fb->q_rad, sizeof c->meas_q_prev_rad);
+    c->meas_counter_prev = fb->counter;
+    c->have_meas_prev = 1;
+}
+
+exec_hold_state_t exec_core_hold_state(const exec_core_t *c)
+{
+    if (c->fsm.state != FSM_FAULT && c->fsm.state != FSM_ESTOP) return EXEC_HOLD_NONE;
+    if (c->rest_sets >= EXEC_REST_CONFIRM_SETS) return EXEC_HOLD_AT_REST;
+    if (c->hold_ticks >= EXEC_HOLD_MAX_TICKS) return EXEC_HOLD_TIMEOUT;
+    for (int j = 0; j < UR5E_DOF; j++)
+        if (c->sp.qd_rad_s[j] != 0.0) return EXEC_HOLD_RAMPING;
+    return EXEC_HOLD_SETTLING;
 }
 
 int exec_core_tick(exec_core_t *c, const exec_feedback_t *fb, exec_cmd_t cmd, exec_setpoint_t *out)
 {
     c->tick++;
+    update_measured_speed(c, fb);
     switch (cmd) {
     case EXEC_CMD_PAUSE: (void)fsm_event(&c->fsm, FSM_EV_PAUSE); break;
     case EXEC_CMD_RESUME: (void)fsm_event(&c->fsm, FSM_EV_RESUME); break;
@@ -497,13 +544,36 @@ int exec_core_tick(exec_core_t *c, const exec_feedback_t *fb, exec_cmd_t cmd, ex
     }
     for (int j = 0; j < UR5E_DOF; j++) sp.qd_rad_s[j] = (sp.q_rad[j] - c->sp.q_rad[j]) / c->dt;
 
+    /* Following error against fresh feedback while the plan moves the arm
+     * (not in the hold: the hold decelerates whatever the arm does). */
+    const int following = moving && (c->fsm.state == FSM_RUNNING || c->fsm.state == FSM_PAUSED ||
+                                      c->fsm.state == FSM_DONE) && fb->valid && fb->fresh;
+    const double *q_meas = following ? fb->q_rad : NULL;
+    c->following_rad = 0.0;
+    for (int j = 0; following && j < UR5E_DOF; j++) {
+        double e = fabs(c->sp.q_rad[j] - fb->q_rad[j]);   /* as the limit layer: the last setpoint that left */
+        if (e > c->following_rad) c->following_rad = e;
+        if (e > c->following_max_rad) {
+            c->following_max_rad = e;
+            c->following_max_joint = j;
+        }
+    }
+
     /* The limit layer: the one check every setpoint passes just before it leaves. */
     char why[160];
-    if (exec_limit_layer(&c->limits, &c->sp, &sp, c->dt, why, (int)sizeof why) != 0) {
-        exec_core_fault(c, EXEC_FAULT_LIMIT, 0, 0, "limit layer refused a setpoint (segment %d): %s", c->seg, why);
+    int lim = exec_limit_layer(&c->limits, &c->sp, &sp, q_meas, c->dt, why, (int)sizeof why);
+    if (lim != EXEC_LIMIT_OK) {
+        if (lim == EXEC_LIMIT_FOLLOWING) {
+            const int line = c->seg >= 0 && c->seg < c->plan->num_segments ? c->plan->segments[c->seg].line : 0;
+            exec_core_fault(c, EXEC_FAULT_TRACKING_ERROR, 0, UR5E_CAN_NODE_ARM, "segment %d (plan line %d): %s",
+                            c->seg, line, why);
+        } else {
+            exec_core_fault(c, EXEC_FAULT_LIMIT, 0, 0, "limit layer refused a setpoint (segment %d): %s", c->seg, why);
+        }
         hold_setpoint(c, &sp);
         for (int j = 0; j < UR5E_DOF; j++) sp.qd_rad_s[j] = (sp.q_rad[j] - c->sp.q_rad[j]) / c->dt;
-        if (exec_limit_layer(&c->limits, &c->sp, &sp, c->dt, why, (int)sizeof why) != 0) {
+        /* The hold itself is not judged by the following bound (it only decelerates). */
+        if (exec_limit_layer(&c->limits, &c->sp, &sp, NULL, c->dt, why, (int)sizeof why) != EXEC_LIMIT_OK) {
             /* Not even the hold passes (e.g. a non-finite previous state): repeat the last good setpoint. */
             sp = c->sp;
             memset(sp.qd_rad_s, 0, sizeof sp.qd_rad_s);
@@ -511,6 +581,16 @@ int exec_core_tick(exec_core_t *c, const exec_feedback_t *fb, exec_cmd_t cmd, ex
     }
     c->sp = sp;
     *out = sp;
+
+    /* Hold bookkeeping: rest counts only with the command at rest and a fresh measurement. */
+    if (c->fsm.state == FSM_FAULT || c->fsm.state == FSM_ESTOP) {
+        c->hold_ticks++;
+        int cmd_rest = 1;
+        for (int j = 0; j < UR5E_DOF; j++)
+            if (sp.qd_rad_s[j] != 0.0) cmd_rest = 0;
+        if (!cmd_rest) c->rest_sets = 0;
+        else if (fb->valid && fb->fresh) c->rest_sets = c->meas_speed_rad_s < EXEC_REST_QD_RAD_S ? c->rest_sets + 1 : 0;
+    }
     return 0;
 }
 

@@ -64,7 +64,24 @@ typedef struct {
     double qdd_max_rad_s2[UR5E_DOF];                    /* acceleration [rad/s^2] */
     double grip_width_max_m;                            /* [m] */
     double grip_rot_max_rad;                            /* [rad] */
+    double following_max_rad[UR5E_DOF];                 /* |last setpoint - measured| while moving [rad] */
 } exec_limits_t;
+
+/* Results of the limit layer. */
+enum {
+    EXEC_LIMIT_OK = 0,          /* the setpoint may leave */
+    EXEC_LIMIT_REFUSED = -1,    /* not finite, or outside the position / velocity / acceleration / gripper limits */
+    EXEC_LIMIT_FOLLOWING = -2   /* legal, but too far from the measured position (arm blocked or lagging) */
+};
+
+/* Where the hold after FAULT / ESTOP is (exec_core_hold_state). */
+typedef enum {
+    EXEC_HOLD_NONE = 0,      /* not in FAULT / ESTOP */
+    EXEC_HOLD_RAMPING,       /* the commanded velocity is still decelerating */
+    EXEC_HOLD_SETTLING,      /* commanded at rest, the measured arm not (yet) */
+    EXEC_HOLD_AT_REST,       /* commanded at rest, measured speeds below EXEC_REST_QD_RAD_S */
+    EXEC_HOLD_TIMEOUT        /* EXEC_HOLD_MAX_TICKS hold ticks without reaching rest */
+} exec_hold_state_t;
 
 typedef struct {
     const wpf_plan_t *plan;       /* the loaded plan (caller's storage) */
@@ -104,6 +121,15 @@ typedef struct {
     double tracking_rot_max_rad;          /* [rad] */
     double sigma_min;                     /* last sigma_min of the Jacobian on a line [m/rad] */
     long line_settle_timeouts;            /* lines that ended by the settle timeout [count] */
+    double following_rad;                 /* joint following error this tick, largest joint [rad] */
+    double following_max_rad;             /* largest while moving so far [rad] */
+    int following_max_joint;              /* joint (0-based) of following_max_rad */
+    double meas_speed_rad_s;              /* largest measured joint speed of the last fresh set [rad/s] */
+    double meas_q_prev_rad[UR5E_DOF];     /* measured positions of the previous fresh set [rad] */
+    uint16_t meas_counter_prev;           /* its SYNC counter */
+    int have_meas_prev;                   /* meas_q_prev_rad is valid */
+    long hold_ticks;                      /* ticks run in FAULT / ESTOP [count] */
+    long rest_sets;                       /* consecutive fresh sets at rest in the hold [count] */
     int fault_code;                       /* EXEC_FAULT_*; EXEC_FAULT_NONE when none */
     int fault_emcy_code;                  /* CAN emergency code, 0 when none */
     int fault_node;                       /* CAN node id, 0 when none */
@@ -137,10 +163,18 @@ void exec_core_fault(exec_core_t *c, int code, int emcy_code, int node, const ch
     __attribute__((format(printf, 5, 6)));
 
 /* The limit layer: finite, inside position limits, inside velocity and
- * acceleration limits relative to the previous setpoint. Returns 0, or -1 with
- * why filled. Exposed for tests; exec_core_tick calls it on every setpoint. */
-int exec_limit_layer(const exec_limits_t *lim, const exec_setpoint_t *prev, const exec_setpoint_t *sp, double dt,
-                     char *why, int why_len);
+ * acceleration limits relative to the previous setpoint, and (when q_meas_rad
+ * is not NULL: moving, fresh feedback) the previous setpoint (the last that
+ * left) within the joint following bound of the measured position. Returns EXEC_LIMIT_OK, or EXEC_LIMIT_REFUSED /
+ * EXEC_LIMIT_FOLLOWING with why filled. Exposed for tests; exec_core_tick
+ * calls it on every setpoint. */
+int exec_limit_layer(const exec_limits_t *lim, const exec_setpoint_t *prev, const exec_setpoint_t *sp,
+                     const double *q_meas_rad, double dt, char *why, int why_len);
+
+/* The hold after FAULT / ESTOP (updated by exec_core_tick from the feedback):
+ * the caller keeps ticking while it is EXEC_HOLD_RAMPING or
+ * EXEC_HOLD_SETTLING. */
+exec_hold_state_t exec_core_hold_state(const exec_core_t *c);
 
 /* Progress through the current segment and the plan, 0..1. */
 double exec_core_segment_progress(const exec_core_t *c);

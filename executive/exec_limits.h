@@ -64,9 +64,32 @@
  * (real time keeps the protocol's UR5E_CAN_HEARTBEAT_TIMEOUT_MS). */
 #define EXEC_LOCKSTEP_HEARTBEAT_TIMEOUT_MS 2000
 
-/* After DONE or a fault: ticks that keep sending hold setpoints (lets the
- * arm decelerate; in lockstep the sim only advances with SYNC). */
-#define EXEC_EXIT_HOLD_TICKS     100
+/* Joint following error: |last setpoint sent - measured position| of every
+ * joint, checked by the limit layer on each setpoint while moving (RUNNING,
+ * PAUSED) against fresh feedback; over it the executive faults
+ * TRACKING_ERROR and holds. Catches a blocked arm on joint segments, where
+ * the TCP tracking check of lines does not run. Sized from replays
+ * (tests/faults/README.md): lockstep over vcan the largest in passing runs is
+ * 0.00017 rad (fault suite, duplicated/reordered feedback; < 1e-6 rad in the
+ * one-piece HIL replay at 500 Hz with joints at up to 2.8 rad/s); real time
+ * adds the feedback latency, about 1-2 ticks at 2.8 rad/s = 0.006-0.011 rad
+ * at 500 Hz (estimate: not measurable under TCG), a 10 ms servo lag 0.021 rad
+ * (tests/executive/test_core). The fault suite's arm blocked on a joint
+ * segment reaches 0.047 rad. */
+#define EXEC_FOLLOWING_BOUND_RAD 0.03     /* [rad] */
+
+/* Hold to rest after FAULT / ESTOP: the loop keeps sending hold setpoints
+ * (and in lockstep SYNCs, waiting for the sim with the normal feedback
+ * timeout) until the commanded hold velocity is zero and the measured joint
+ * speeds (velocity frames and differences of measured positions) stayed
+ * below EXEC_REST_QD_RAD_S for EXEC_REST_CONFIRM_SETS fresh feedback sets;
+ * it gives up after EXEC_HOLD_MAX_TICKS (the nodes hold by themselves after
+ * NMT HOLD). */
+#define EXEC_REST_QD_RAD_S       0.01     /* [rad/s] */
+#define EXEC_REST_CONFIRM_SETS   5        /* [count] */
+/* Covers the longest ramp (2.8 rad/s at 0.9 x 8 rad/s^2: 0.39 s = 390 ticks at
+ * 1 kHz) plus settling; measured: 15-23 hold ticks at 250 Hz in the fault suite. */
+#define EXEC_HOLD_MAX_TICKS      1000     /* [ticks] */
 
 /* Lockstep default of --telemetry-every: UR5E_JOINT_STATE decimated to this
  * rate of loop time, the channel's floor in msgs/LCM_CHANNELS.md [Hz]. */

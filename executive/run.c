@@ -244,6 +244,10 @@ int run_executive(const run_options_t *opt)
     uint16_t counter = 0;
     int64_t missing_run = 0;   /* consecutive ticks without a new feedback set */
     int sent_sync = 0, started = 0, terminal_ticks = 0, io_failed = 0, reported = 0;
+    /* The sim left a SYNC unanswered within the feedback timeout (lockstep) or
+     * sent nothing new for EXEC_FEEDBACK_MAX_MISSING_TICKS (real time): the
+     * hold then stops waiting for it. */
+    int sim_silent = 0;
     fsm_state_t last_state = g_core.fsm.state;
     exec_feedback_t fb;
     exec_setpoint_t sp;
@@ -273,10 +277,11 @@ int run_executive(const run_options_t *opt)
             /* Before the nodes are up a SYNC may go unanswered: send the next one after
              * EXEC_LOCKSTEP_STARTUP_RETRY_MS, never faster (a backlog of unanswered SYNCs
              * would make the sim lag behind by as many ticks). After a terminal state the
-             * sim may have left: do not wait long. */
-            int timeout_ms = !started                              ? EXEC_LOCKSTEP_STARTUP_RETRY_MS
-                             : !fsm_is_terminal(g_core.fsm.state) ? opt->feedback_timeout_ms
-                                                                  : (int)(period_ns / 1000000LL) + 1;
+             * sim may have left: the hold waits for it with the normal timeout until it
+             * once did not answer, then only briefly. */
+            int timeout_ms = !started                                   ? EXEC_LOCKSTEP_STARTUP_RETRY_MS
+                             : !fsm_is_terminal(g_core.fsm.state) || !sim_silent ? opt->feedback_timeout_ms
+                                                                       : (int)(period_ns / 1000000LL) + 1;
             /* Wait in slices so that our heartbeat keeps going out while the sim computes
              * (the nodes judge it by their wall clocks). */
             int w = 1;
@@ -294,6 +299,7 @@ int run_executive(const run_options_t *opt)
                 waited_ms = (t_now - t0) / 1000000LL;
             }
             if (w < 0) io_failed = 1;
+            if (w == 1 && started) sim_silent = 1;
             if (w == 1 && started && !fsm_is_terminal(g_core.fsm.state))
                 exec_core_fault(&g_core, EXEC_FAULT_FEEDBACK_TIMEOUT, 0, UR5E_CAN_NODE_ARM,
                                 "lockstep: no complete feedback for SYNC %u within %d ms", (unsigned)(uint16_t)(counter - 1),
@@ -323,6 +329,7 @@ int run_executive(const run_options_t *opt)
         check_nodes(now_ns, started, opt->heartbeat_timeout_ms);
         if (fb.fresh) missing_run = 0;
         else if (started) missing_run++;
+        if (!opt->lockstep && missing_run > EXEC_FEEDBACK_MAX_MISSING_TICKS) sim_silent = 1;
         if (!opt->lockstep && missing_run > EXEC_FEEDBACK_MAX_MISSING_TICKS && !fsm_is_terminal(g_core.fsm.state))
             exec_core_fault(&g_core, EXEC_FAULT_FEEDBACK_TIMEOUT, 0, UR5E_CAN_NODE_ARM,
                             "no new feedback for %lld ticks (limit %d)", (long long)missing_run,
@@ -421,21 +428,34 @@ int run_executive(const run_options_t *opt)
                     fflush(stdout);
                 }
             }
-            /* DONE: the arm is at rest at the plan's end; FAULT/ESTOP: keep sending the
-             * decelerating hold for a while. */
-            if (g_core.fsm.state == FSM_DONE || ++terminal_ticks >= EXEC_EXIT_HOLD_TICKS) break;
-            /* Lockstep: a sim that stopped answering cannot be held through the bus any more. */
-            if (opt->lockstep && g_can.have_complete && (uint16_t)(counter - 1 - g_can.complete_counter) > 2) break;
+            /* DONE: the arm is at rest at the plan's end. FAULT/ESTOP: keep sending the
+             * decelerating hold until the measured arm is at rest (bounded); a sim that
+             * stopped answering cannot be held through the bus: then only until the
+             * commanded hold is at zero velocity. */
+            if (g_core.fsm.state == FSM_DONE) break;
+            terminal_ticks++;
+            exec_hold_state_t hold = exec_core_hold_state(&g_core);
+            if (hold == EXEC_HOLD_AT_REST || hold == EXEC_HOLD_TIMEOUT ||
+                (sim_silent && hold == EXEC_HOLD_SETTLING)) {
+                printf("executive: hold %s after %ld hold ticks (measured speed %.4f rad/s, rest below %g rad/s)\n",
+                       hold == EXEC_HOLD_AT_REST ? "at rest"
+                       : hold == EXEC_HOLD_TIMEOUT ? "NOT at rest: gave up (EXEC_HOLD_MAX_TICKS)"
+                                                   : "commanded at rest, the sim stopped answering",
+                       g_core.hold_ticks, g_core.meas_speed_rad_s, EXEC_REST_QD_RAD_S);
+                fflush(stdout);
+                break;
+            }
         }
         if (io_failed && terminal_ticks > 2) break;   /* the bus is gone: holding is the nodes' job now */
     }
     fill_status(&status, opt, &ts, plan_name, fault_text);
     (void)lcm_io_publish_status(&g_lcm, &status);
-    printf("executive: final state %s; ticks %ld; line tracking max %.6f m / %.6f rad; wake latency min/mean/max "
+    printf("executive: final state %s; ticks %ld; line tracking max %.6f m / %.6f rad; joint following max %.6f rad "
+           "(joint %d); wake latency min/mean/max "
            "%.1f/%.1f/%.1f us; missed deadlines %lld; feedback missing ticks %lld; CAN rx %lld (rejected %lld, "
            "stale %lld, overflow %lld) tx %lld; LCM publish errors %lld\n",
            fsm_state_name(g_core.fsm.state), g_core.tick, g_core.tracking_pos_max_m, g_core.tracking_rot_max_rad,
-           status.wake_latency_min_us, status.wake_latency_mean_us, status.wake_latency_max_us,
+           g_core.following_max_rad, g_core.following_max_joint + 1, status.wake_latency_min_us, status.wake_latency_mean_us, status.wake_latency_max_us,
            (long long)ts.missed_deadlines, (long long)ts.feedback_missing_ticks, (long long)g_can.rx_frames,
            (long long)g_can.rx_rejected, (long long)g_can.rx_stale, (long long)g_can.rx_overflow,
            (long long)g_can.tx_frames, (long long)g_lcm.publish_errors);

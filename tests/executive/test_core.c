@@ -83,6 +83,7 @@ static double dist_to_segment(const double p[3], const double a[3], const double
 typedef struct {
     double max_v, max_a;          /* largest |v|/limit, |a|/limit of the setpoints */
     double max_line_dev_m;        /* largest distance of the measured TCP from its line */
+    double max_following_rad;     /* largest |setpoint - measurement it was computed with| while RUNNING */
     long ticks;
     long grip_ticks;              /* ticks spent in grip segments */
     int pauses;
@@ -126,11 +127,19 @@ static void run_plan(double rate_hz, double tau_s, double piece_w, cmd_fn fn, vo
         exec_cmd_t cmd = fn ? fn(t, &g_core, user) : EXEC_CMD_NONE;
         if (cmd == EXEC_CMD_PAUSE) st->pauses++;
         g_core.counter = (uint16_t)t;
+        /* following error: the last setpoint that left (q_prev) vs the feedback this tick gets */
+        double follow = 0;
+        for (int j = 0; j < UR5E_DOF; j++)
+            if (fabs(q_prev[j] - fb.q_rad[j]) > follow) follow = fabs(q_prev[j] - fb.q_rad[j]);
+        int moving_before = g_core.fsm.state == FSM_RUNNING || g_core.fsm.state == FSM_PAUSED;
         if (exec_core_tick(&g_core, &fb, cmd, &sp) != 0) {
             snprintf(st->why, sizeof st->why, "tick %ld refused", t);
             st->ok = 0;
             return;
         }
+        if (moving_before && !(g_core.fsm.state == FSM_FAULT || g_core.fsm.state == FSM_ESTOP) &&
+            follow > st->max_following_rad)
+            st->max_following_rad = follow;
         for (int j = 0; j < UR5E_DOF; j++) {
             double v = (sp.q_rad[j] - q_prev[j]) / dt, a = (v - v_prev[j]) / dt;
             if (fabs(v) / UR5E_JOINT_VEL_LIMIT_RAD_S > st->max_v) st->max_v = fabs(v) / UR5E_JOINT_VEL_LIMIT_RAD_S;
@@ -215,10 +224,15 @@ static void test_full_plan(double rate_hz, double tau_s)
     CHECK(g_core.tracking_pos_max_m < 1e-3, "recorded tracking error %.6f m", g_core.tracking_pos_max_m);
     /* The grips waited for the fingers: 0.08 -> 0.03 (stall) at 0.1 m/s is 0.5 s, and the open 0.03 -> 0.08. */
     CHECK(st.grip_ticks >= (long)(0.9 * rate_hz), "grips took only %ld ticks", st.grip_ticks);
+    /* The normal runs stay clear of the following bound (and the executive's telemetry agrees with the test). */
+    CHECK(st.max_following_rad < EXEC_FOLLOWING_BOUND_RAD, "following error %.6f rad reaches the bound %g",
+          st.max_following_rad, EXEC_FOLLOWING_BOUND_RAD);
+    CHECK(fabs(g_core.following_max_rad - st.max_following_rad) < 1e-12, "telemetry following max %.9f, test %.9f",
+          g_core.following_max_rad, st.max_following_rad);
     printf("# %.0f Hz lag %.0f ms: %ld ticks (%.2f s), line deviation max %.3g m, tracking max %.3g m / %.3g rad, "
-           "v/a max %.3f/%.3f of the limits\n",
+           "v/a max %.3f/%.3f of the limits, joint following max %.4f rad (bound %g)\n",
            rate_hz, tau_s * 1e3, st.ticks, st.ticks / rate_hz, st.max_line_dev_m, g_core.tracking_pos_max_m,
-           g_core.tracking_rot_max_rad, st.max_v, st.max_a);
+           g_core.tracking_rot_max_rad, st.max_v, st.max_a, st.max_following_rad, EXEC_FOLLOWING_BOUND_RAD);
     tap_end();
 }
 
@@ -330,31 +344,312 @@ static void test_limit_layer(void)
     prev.qd_rad_s[0] = 2.99;
     sp.q_rad[0] += 3.0 * dt;
     sp.qd_rad_s[0] = 3.0;
-    CHECK(exec_limit_layer(L, &prev, &sp, dt, why, sizeof why) == 0, "legal refused: %s", why);
+    CHECK(exec_limit_layer(L, &prev, &sp, NULL, dt, why, sizeof why) == 0, "legal refused: %s", why);
     /* velocity over pi */
     sp = prev;
     prev.qd_rad_s[0] = 3.14;
     sp.q_rad[0] += 3.15 * dt;
-    CHECK(exec_limit_layer(L, &prev, &sp, dt, why, sizeof why) != 0 && strstr(why, "velocity"), "velocity: %s", why);
+    CHECK(exec_limit_layer(L, &prev, &sp, NULL, dt, why, sizeof why) != 0 && strstr(why, "velocity"), "velocity: %s", why);
     /* acceleration: a jump from rest to 0.1 rad/s in one tick is 50 rad/s^2 */
     prev.qd_rad_s[0] = 0.0;
     sp = prev;
     sp.q_rad[0] += 0.1 * dt;
-    CHECK(exec_limit_layer(L, &prev, &sp, dt, why, sizeof why) != 0 && strstr(why, "acceleration"), "accel: %s", why);
+    CHECK(exec_limit_layer(L, &prev, &sp, NULL, dt, why, sizeof why) != 0 && strstr(why, "acceleration"), "accel: %s", why);
     /* position */
     sp = prev;
     sp.q_rad[2] = M_PI + 1e-9;
     prev.q_rad[2] = sp.q_rad[2];
-    CHECK(exec_limit_layer(L, &prev, &sp, dt, why, sizeof why) != 0 && strstr(why, "joint 3"), "position: %s", why);
+    CHECK(exec_limit_layer(L, &prev, &sp, NULL, dt, why, sizeof why) != 0 && strstr(why, "joint 3"), "position: %s", why);
     memcpy(prev.q_rad, HOME, sizeof HOME);
     /* NaN */
     sp = prev;
     sp.q_rad[4] = NAN;
-    CHECK(exec_limit_layer(L, &prev, &sp, dt, why, sizeof why) != 0 && strstr(why, "not finite"), "nan: %s", why);
+    CHECK(exec_limit_layer(L, &prev, &sp, NULL, dt, why, sizeof why) != 0 && strstr(why, "not finite"), "nan: %s", why);
     /* gripper */
     sp = prev;
     sp.grip_width_m = 0.2;
-    CHECK(exec_limit_layer(L, &prev, &sp, dt, why, sizeof why) != 0 && strstr(why, "gripper"), "gripper: %s", why);
+    CHECK(exec_limit_layer(L, &prev, &sp, NULL, dt, why, sizeof why) != 0 && strstr(why, "gripper"), "gripper: %s", why);
+    tap_end();
+
+    tap_begin("limit layer: joint following bound (last setpoint vs measured, per joint, both signs), checked last");
+    const double b = EXEC_FOLLOWING_BOUND_RAD;
+    sp = prev;   /* legal: at rest at HOME */
+    double meas[UR5E_DOF];
+    /* Judged against the last setpoint that left (prev), not the new one: with
+     * joint 2 moving at 2 rad/s, the new setpoint is 4 mrad further. */
+    prev.qd_rad_s[1] = 2.0;
+    sp.q_rad[1] = prev.q_rad[1] + 2.0 * dt;
+    sp.qd_rad_s[1] = 2.0;
+    memcpy(meas, prev.q_rad, sizeof meas);
+    meas[1] = prev.q_rad[1] - 0.999 * b;   /* 1.13 b behind the new setpoint */
+    CHECK(exec_limit_layer(L, &prev, &sp, meas, dt, why, sizeof why) == EXEC_LIMIT_OK, "judged by the new setpoint: %s",
+          why);
+    meas[1] = prev.q_rad[1] - 1.001 * b;
+    CHECK(exec_limit_layer(L, &prev, &sp, meas, dt, why, sizeof why) == EXEC_LIMIT_FOLLOWING &&
+              strstr(why, "joint 2 following error") != NULL,
+          "moving joint 2 behind by 1.001 bound: %s", why);
+    prev.qd_rad_s[1] = 0.0;
+    sp = prev;
+    memcpy(meas, sp.q_rad, sizeof meas);
+    CHECK(exec_limit_layer(L, &prev, &sp, meas, dt, why, sizeof why) == EXEC_LIMIT_OK, "measured = commanded: %s", why);
+    meas[2] = sp.q_rad[2] + 0.999 * b;
+    meas[5] = sp.q_rad[5] - 0.999 * b;
+    CHECK(exec_limit_layer(L, &prev, &sp, meas, dt, why, sizeof why) == EXEC_LIMIT_OK, "within the bound: %s", why);
+    meas[2] = sp.q_rad[2] + 1.001 * b;
+    CHECK(exec_limit_layer(L, &prev, &sp, meas, dt, why, sizeof why) == EXEC_LIMIT_FOLLOWING &&
+              strstr(why, "joint 3 following error") != NULL,
+          "measured above by 1.001 bound: %s", why);
+    meas[2] = sp.q_rad[2];
+    meas[5] = sp.q_rad[5] - 1.001 * b;
+    CHECK(exec_limit_layer(L, &prev, &sp, meas, dt, why, sizeof why) == EXEC_LIMIT_FOLLOWING &&
+              strstr(why, "joint 6 following error") != NULL,
+          "measured below by 1.001 bound: %s", why);
+    CHECK(exec_limit_layer(L, &prev, &sp, NULL, dt, why, sizeof why) == EXEC_LIMIT_OK, "NULL measurement is checked");
+    memcpy(meas, sp.q_rad, sizeof meas);
+    meas[0] = NAN;
+    CHECK(exec_limit_layer(L, &prev, &sp, meas, dt, why, sizeof why) == EXEC_LIMIT_FOLLOWING, "NaN measurement passes");
+    /* A setpoint that breaks a limit is refused as such, whatever the measurement. */
+    meas[0] = sp.q_rad[0] + 2 * b;
+    sp.q_rad[0] += 0.1 * dt;   /* 50 rad/s^2 from rest */
+    CHECK(exec_limit_layer(L, &prev, &sp, meas, dt, why, sizeof why) == EXEC_LIMIT_REFUSED && strstr(why, "acceleration"),
+          "limit before following: %s", why);
+    tap_end();
+}
+
+/* ---- a blocked joint segment: the following bound ----------------------------- */
+
+#define MAX_REC_TICKS 20000
+static double g_sp_free[MAX_REC_TICKS][UR5E_DOF];   /* setpoints of the unblocked run */
+
+/* One tick of the blocked arm model: the lagging arm, with joint bj unable to pass block_at (upwards). */
+static void blocked_step(sim_arm_t *arm, const exec_setpoint_t *sp, long t, double dt, int bj, double block_at,
+                         exec_feedback_t *fb)
+{
+    sim_arm_step(arm, sp, (uint16_t)t, dt, fb);
+    if (arm->q[bj] > block_at) arm->q[bj] = block_at;
+    fb->q_rad[bj] = arm->q[bj];
+}
+
+static void test_blocked_joint_segment(void)
+{
+    tap_begin("core: an arm blocked on a joint segment faults TRACKING_ERROR on the first tick past the following "
+              "bound, then only brakes, within limits, to rest");
+    build_pick_place();
+    const double rate = 500, dt = 1.0 / rate, tau = 0.005;
+    const int bj = 0;               /* joint 1 goes 0 -> 0.15 -> 0.3 rad in the first segment */
+    const double block_at = 0.1;    /* [rad] */
+    wpf_error_t err;
+    exec_setpoint_t sp;
+    exec_feedback_t fb;
+    sim_arm_t arm;
+    /* 1. Unblocked: the setpoints of the joint segment (open loop: they do not depend on the measurements). */
+    long n_free = 0;
+    CHECK(exec_core_init(&g_core, &g_plan, &g_traj, dt, &err) == 0, "init");
+    sim_arm_init(&arm, HOME, tau);
+    sim_arm_feedback(&arm, &fb);
+    CHECK(exec_core_ready(&g_core, &fb) == 0 && exec_core_start(&g_core) == 0, "start");
+    for (long t = 0; t < MAX_REC_TICKS && g_core.seg <= 0; t++) {
+        g_core.counter = (uint16_t)t;
+        exec_core_tick(&g_core, &fb, EXEC_CMD_NONE, &sp);
+        memcpy(g_sp_free[t], sp.q_rad, sizeof sp.q_rad);
+        n_free = t + 1;
+        sim_arm_step(&arm, &sp, (uint16_t)t, dt, &fb);
+    }
+    CHECK(g_core.fsm.state == FSM_RUNNING && g_core.fault_code == EXEC_FAULT_NONE, "unblocked run: %s",
+          g_core.fault_text);
+
+    /* 2. Blocked at block_at: where the test expects the fault, from its own arithmetic. */
+    CHECK(exec_core_init(&g_core, &g_plan, &g_traj, dt, &err) == 0, "init");
+    sim_arm_init(&arm, HOME, tau);
+    sim_arm_feedback(&arm, &fb);
+    CHECK(exec_core_ready(&g_core, &fb) == 0 && exec_core_start(&g_core) == 0, "start");
+    long expect_fault = -1, fault_tick = -1, same = 0, rest_tick = -1;
+    double q_prev[UR5E_DOF], v_prev[UR5E_DOF] = {0}, max_v = 0, max_a = 0, max_after_fault_q = -1e9;
+    double q_at_fault = 0, v_at_fault[UR5E_DOF] = {0};   /* last setpoint before the fault and its velocity */
+    int speeding_up = 0;                                 /* ticks after the fault where a joint's speed grew */
+    memcpy(q_prev, HOME, sizeof q_prev);
+    for (long t = 0; t < n_free + 2000; t++) {
+        if (expect_fault < 0 && t < n_free) {
+            /* the last setpoint that left (before the first tick: the measured start, HOME) vs this feedback */
+            const double *last = t > 0 ? g_sp_free[t - 1] : HOME;
+            double e = 0;
+            for (int j = 0; j < UR5E_DOF; j++)
+                if (fabs(last[j] - fb.q_rad[j]) > e) e = fabs(last[j] - fb.q_rad[j]);
+            if (e > EXEC_FOLLOWING_BOUND_RAD) expect_fault = t;
+        }
+        g_core.counter = (uint16_t)t;
+        exec_core_tick(&g_core, &fb, EXEC_CMD_NONE, &sp);
+        if (fault_tick < 0 && g_core.fsm.state == FSM_FAULT) {
+            fault_tick = t;
+            q_at_fault = q_prev[bj];
+            memcpy(v_at_fault, v_prev, sizeof v_at_fault);
+        }
+        if (fault_tick < 0 && t < n_free && memcmp(sp.q_rad, g_sp_free[t], sizeof sp.q_rad) == 0) same++;
+        if (fault_tick >= 0 && sp.q_rad[bj] > max_after_fault_q) max_after_fault_q = sp.q_rad[bj];
+        for (int j = 0; j < UR5E_DOF; j++) {
+            double v = (sp.q_rad[j] - q_prev[j]) / dt, a = (v - v_prev[j]) / dt;
+            if (fabs(v) / UR5E_JOINT_VEL_LIMIT_RAD_S > max_v) max_v = fabs(v) / UR5E_JOINT_VEL_LIMIT_RAD_S;
+            if (fabs(a) / UR5E_JOINT_ACC_LIMIT_RAD_S2 > max_a) max_a = fabs(a) / UR5E_JOINT_ACC_LIMIT_RAD_S2;
+            if (fault_tick >= 0 && fabs(v) > fabs(v_prev[j]) + 1e-9) speeding_up++;
+            q_prev[j] = sp.q_rad[j];
+            v_prev[j] = v;
+        }
+        blocked_step(&arm, &sp, t, dt, bj, block_at, &fb);
+        if (rest_tick < 0 && exec_core_hold_state(&g_core) == EXEC_HOLD_AT_REST) {
+            rest_tick = t;
+            break;
+        }
+    }
+    CHECK(expect_fault > 0, "the test's own arithmetic finds no tick over the bound (block too late?)");
+    CHECK(g_core.fsm.state == FSM_FAULT && g_core.fault_code == EXEC_FAULT_TRACKING_ERROR, "state %s fault %d: %s",
+          fsm_state_name(g_core.fsm.state), g_core.fault_code, g_core.fault_text);
+    CHECK(strstr(g_core.fault_text, "joint 1 following error") != NULL && strstr(g_core.fault_text, "segment 0") != NULL,
+          "message: %s", g_core.fault_text);
+    CHECK(fault_tick == expect_fault, "fault at tick %ld, expected %ld", fault_tick, expect_fault);
+    CHECK(same == fault_tick, "%ld of the %ld setpoints before the fault equal the unblocked run's", same, fault_tick);
+    CHECK(max_v <= 1.0 && max_a <= 1.0, "limits %.4f %.4f", max_v, max_a);
+    /* The hold only brakes: no joint speeds up, and joint 1 goes no further than its braking distance when the
+     * fastest joint stops at the planned deceleration (all joints scaled together): |v1| T / 2 with
+     * T = max |v| / a, plus a tick of discretization. */
+    double vfast = 0;
+    for (int j = 0; j < UR5E_DOF; j++)
+        if (fabs(v_at_fault[j]) > vfast) vfast = fabs(v_at_fault[j]);
+    const double brake = fabs(v_at_fault[bj]) * (vfast / (EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_ACC_LIMIT_RAD_S2)) / 2 +
+                         fabs(v_at_fault[bj]) * dt;
+    CHECK(speeding_up == 0, "%d joint-ticks sped up after the fault", speeding_up);
+    CHECK(max_after_fault_q <= q_at_fault + brake + 1e-12, "hold went to %.4f rad, from %.4f at %.3f rad/s (braking %.4f)",
+          max_after_fault_q, q_at_fault, v_at_fault[bj], brake);
+    CHECK(rest_tick > fault_tick, "hold never at rest against the block");
+    printf("# blocked joint 1 at %.3f rad: fault at tick %ld (%.3f s, commanded %.4f rad at %.3f rad/s), hold to %.4f "
+           "rad, at rest %ld ticks later\n",
+           block_at, fault_tick, fault_tick * dt, q_at_fault, v_at_fault[bj], max_after_fault_q, rest_tick - fault_tick);
+    tap_end();
+}
+
+/* ---- hold to rest -------------------------------------------------------------- */
+
+typedef struct {
+    double tau_s;          /* arm lag [s] */
+    double drift_rad_s;    /* after the e-stop: joint 6 measured creeping at this speed */
+    double frame_qd_rad_s; /* after the e-stop: joint 2 velocity frame reports this (positions at rest) */
+    int stale;             /* after the e-stop: no fresh feedback at all */
+} hold_case_t;
+
+typedef struct {
+    long estop_tick, ramp_end_tick, rest_tick, timeout_tick; /* ticks (-1: never) */
+    int rest_while_moving;     /* AT_REST reported while the test saw the arm move [count] */
+    int rest_early;            /* AT_REST before EXEC_REST_CONFIRM_SETS quiet ticks [count] */
+    double max_v, max_a;       /* of the limits */
+    double grip_w;             /* commanded width at the end [m] */
+    char held;
+} hold_result_t;
+
+static void run_hold_case(const hold_case_t *hc, hold_result_t *r)
+{
+    memset(r, 0, sizeof *r);
+    r->estop_tick = r->ramp_end_tick = r->rest_tick = r->timeout_tick = -1;
+    build_pick_place();
+    const double rate = 500, dt = 1.0 / rate;
+    wpf_error_t err;
+    exec_setpoint_t sp;
+    exec_feedback_t fb;
+    sim_arm_t arm;
+    if (exec_core_init(&g_core, &g_plan, &g_traj, dt, &err) != 0) return;
+    sim_arm_init(&arm, HOME, hc->tau_s);
+    arm.piece_w_m = 0.03;
+    sim_arm_feedback(&arm, &fb);
+    if (exec_core_ready(&g_core, &fb) != 0 || exec_core_start(&g_core) != 0) return;
+    double q_prev[UR5E_DOF], v_prev[UR5E_DOF] = {0}, meas_prev[UR5E_DOF];
+    memcpy(q_prev, HOME, sizeof q_prev);
+    memcpy(meas_prev, HOME, sizeof meas_prev);
+    long quiet = 0;   /* consecutive ticks the test saw the arm (and the command) at rest */
+    double drift = 0; /* measurement creep accumulated after the e-stop [rad] */
+    for (long t = 0; t < 60000; t++) {
+        exec_cmd_t cmd = EXEC_CMD_NONE;
+        /* e-stop in the middle of the lift line after the pick (the piece is held) */
+        if (r->estop_tick < 0 && g_core.held_piece && g_core.seg >= 0 &&
+            g_plan.segments[g_core.seg].kind == WPF_SEG_LINE && g_core.s > 0.5) {
+            cmd = EXEC_CMD_ESTOP;
+            r->estop_tick = t;
+        }
+        g_core.counter = (uint16_t)t;
+        exec_core_tick(&g_core, &fb, cmd, &sp);
+        int cmd_moving = 0;
+        for (int j = 0; j < UR5E_DOF; j++) {
+            double v = (sp.q_rad[j] - q_prev[j]) / dt, a = (v - v_prev[j]) / dt;
+            if (v != 0.0) cmd_moving = 1;
+            if (fabs(v) / UR5E_JOINT_VEL_LIMIT_RAD_S > r->max_v) r->max_v = fabs(v) / UR5E_JOINT_VEL_LIMIT_RAD_S;
+            if (fabs(a) / UR5E_JOINT_ACC_LIMIT_RAD_S2 > r->max_a) r->max_a = fabs(a) / UR5E_JOINT_ACC_LIMIT_RAD_S2;
+            q_prev[j] = sp.q_rad[j];
+            v_prev[j] = v;
+        }
+        if (r->estop_tick >= 0 && r->ramp_end_tick < 0 && !cmd_moving) r->ramp_end_tick = t;
+        exec_hold_state_t hs = exec_core_hold_state(&g_core);
+        if (hs == EXEC_HOLD_AT_REST && r->rest_tick < 0) {
+            r->rest_tick = t;
+            if (quiet < EXEC_REST_CONFIRM_SETS) r->rest_early++;
+        }
+        if (hs == EXEC_HOLD_TIMEOUT && r->timeout_tick < 0) r->timeout_tick = t;
+        if (hs == EXEC_HOLD_AT_REST || hs == EXEC_HOLD_TIMEOUT) break;
+        sim_arm_step(&arm, &sp, (uint16_t)t, dt, &fb);
+        if (r->estop_tick >= 0) {
+            drift += hc->drift_rad_s * dt;   /* in the measurement: the servo model would cancel it in q */
+            fb.q_rad[5] = arm.q[5] + drift;
+            fb.qd_rad_s[1] = hc->frame_qd_rad_s;
+            if (hc->stale) fb.fresh = 0;
+        }
+        /* The test's own view of the arm's speed in the feedback the next tick gets. */
+        double speed = 0;
+        for (int j = 0; j < UR5E_DOF; j++)
+            if (fabs(fb.q_rad[j] - meas_prev[j]) / dt > speed) speed = fabs(fb.q_rad[j] - meas_prev[j]) / dt;
+        if (fabs(fb.qd_rad_s[1]) > speed) speed = fabs(fb.qd_rad_s[1]);
+        memcpy(meas_prev, fb.q_rad, sizeof meas_prev);
+        quiet = (!cmd_moving && fb.fresh && speed < EXEC_REST_QD_RAD_S) ? quiet + 1 : 0;
+        if (hs == EXEC_HOLD_AT_REST && speed >= EXEC_REST_QD_RAD_S) r->rest_while_moving++;
+    }
+    r->grip_w = g_core.sp.grip_width_m;
+    r->held = g_core.held_piece;
+}
+
+static void test_hold_to_rest(void)
+{
+    hold_result_t r;
+    tap_begin("core: hold after an e-stop with the piece held: ramps to zero within limits, AT_REST only after the "
+              "measured arm stays below the rest speed, grip kept");
+    hold_case_t lag = {.tau_s = 0.02, .drift_rad_s = 0, .frame_qd_rad_s = 0, .stale = 0};
+    run_hold_case(&lag, &r);
+    CHECK(r.estop_tick > 0, "e-stop never injected");
+    CHECK(g_core.fsm.state == FSM_ESTOP, "state %s", fsm_state_name(g_core.fsm.state));
+    CHECK(r.ramp_end_tick > r.estop_tick, "the commanded hold never reached zero velocity");
+    CHECK(r.rest_tick > r.ramp_end_tick, "at rest (tick %ld) before the ramp ended (tick %ld)", r.rest_tick,
+          r.ramp_end_tick);
+    CHECK(r.rest_early == 0 && r.rest_while_moving == 0, "AT_REST early (%d) or while moving (%d)", r.rest_early,
+          r.rest_while_moving);
+    CHECK(r.max_v <= 1.0 && r.max_a <= 1.0, "limits %.4f %.4f", r.max_v, r.max_a);
+    CHECK(r.held == 'L' && r.grip_w == 0.02, "grip released: held %c, width %.3f", r.held ? r.held : '-', r.grip_w);
+    CHECK(r.rest_tick - r.estop_tick < EXEC_HOLD_MAX_TICKS, "hold to rest took %ld ticks", r.rest_tick - r.estop_tick);
+    printf("# lag %.0f ms: e-stop at tick %ld, commanded at rest after %ld ticks, measured at rest after %ld ticks\n",
+           lag.tau_s * 1e3, r.estop_tick, r.ramp_end_tick - r.estop_tick, r.rest_tick - r.estop_tick);
+    tap_end();
+
+    tap_begin("core: hold never at rest while the measured arm creeps, a velocity frame reports motion, or the "
+              "feedback is stale: gives up at EXEC_HOLD_MAX_TICKS");
+    const hold_case_t bad[3] = {{.tau_s = 0.005, .drift_rad_s = 2 * EXEC_REST_QD_RAD_S},
+                                {.tau_s = 0.005, .frame_qd_rad_s = 2 * EXEC_REST_QD_RAD_S},
+                                {.tau_s = 0.005, .stale = 1}};
+    const char *what[3] = {"creeping joint 6", "velocity frame", "stale feedback"};
+    for (int k = 0; k < 3; k++) {
+        run_hold_case(&bad[k], &r);
+        CHECK(r.estop_tick > 0 && g_core.fsm.state == FSM_ESTOP, "%s: no e-stop", what[k]);
+        CHECK(r.rest_tick < 0, "%s: AT_REST at tick %ld", what[k], r.rest_tick);
+        /* hold ticks count from the e-stop's tick (that tick holds already) */
+        CHECK(r.timeout_tick == r.estop_tick + EXEC_HOLD_MAX_TICKS - 1, "%s: gave up at tick %ld, e-stop at %ld",
+              what[k], r.timeout_tick, r.estop_tick);
+    }
+    /* The same creep just below the rest speed is at rest. */
+    hold_case_t slow = {.tau_s = 0.005, .drift_rad_s = 0.5 * EXEC_REST_QD_RAD_S};
+    run_hold_case(&slow, &r);
+    CHECK(r.rest_tick > 0 && r.timeout_tick < 0, "creep at half the rest speed: never at rest");
     tap_end();
 }
 
@@ -408,6 +703,8 @@ int main(void)
     test_grip_timeout_and_home();
     test_singular_line_refused();
     test_limit_layer();
+    test_blocked_joint_segment();
+    test_hold_to_rest();
     test_recorder();
     return tap_done();
 }
