@@ -13,6 +13,8 @@
  * first tick from which the commanded motion only decelerates (never speeds
  * up again) and the NMT HOLD has gone out: safe_delay_ticks = that tick - the
  * emergency's tick. final_qd_rad_s: the speed of the last setpoint.
+ * final_meas_qd_rad_s: the largest joint speed in the arm's last velocity
+ * frames (ARM_FB_VEL_A/B, the sim's measurement), -1 when there were none.
  * Prints key=value lines; exits 0 when it could read the log, 2 otherwise
  * (the verdicts are the caller's).
  * usage: bus_check LOG RATE_HZ */
@@ -89,6 +91,8 @@ int main(int argc, char **argv)
     memset(&emcy, 0, sizeof emcy);
     double t_first = -1, t_emcy = 0, t_hold = 0, t_hb_fault = 0;
     int hb_fault_state = 0;
+    double meas_qd[UR5E_DOF];   /* latest ARM_FB_VEL values [rad/s] */
+    int meas_qd_mask = 0;       /* triples seen (bits 0..1) */
     char line[BUS_CHECK_LINE_MAX];
     while (fgets(line, sizeof line, fp) != NULL) {
         struct can_frame f;
@@ -123,6 +127,10 @@ int main(int argc, char **argv)
             break;
         }
         case UR5E_CAN_MSG_GRIP_SP: exec_frames++; grip_sp++; break;
+        case UR5E_CAN_MSG_ARM_FB_VEL:
+            for (int i = 0; i < 3; i++) meas_qd[3 * m.u.joint_vel.triple + i] = m.u.joint_vel.vel_rad_s[i];
+            meas_qd_mask |= 1 << m.u.joint_vel.triple;
+            break;
         case UR5E_CAN_MSG_SYNC: exec_frames++; break;
         case UR5E_CAN_MSG_NMT:
             exec_frames++;
@@ -254,6 +262,13 @@ int main(int argc, char **argv)
            "max_qd_rad_s=%.6f\nmax_qdd_rad_s2=%.6f\nvel_tol_rad_s=%.6f\nacc_tol_rad_s2=%.6f\nfinal_qd_rad_s=%.6f\n",
            frames, bad_lines, rejected, exec_frames, sp_frames, grip_sp, nsets, incomplete, gaps, violations,
            first_violation, max_qd, max_qdd, vel_tol, acc_tol, final_qd);
+    double final_meas_qd = -1;
+    if (meas_qd_mask == 0x3) {
+        final_meas_qd = 0;
+        for (int j = 0; j < UR5E_DOF; j++)
+            if (fabs(meas_qd[j]) > final_meas_qd) final_meas_qd = fabs(meas_qd[j]);
+    }
+    printf("final_meas_qd_rad_s=%.6f\n", final_meas_qd);
     printf("emcy=%d\n", have_emcy);
     if (have_emcy)
         printf("emcy_code=0x%04x\nemcy_detail=%u\nemcy_counter=%u\nemcy_t_s=%.6f\n", (unsigned)emcy.error_code,

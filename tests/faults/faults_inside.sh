@@ -13,6 +13,7 @@ set -u
 work=$1 out=$2; shift 2
 : "${VCAN_IFACE:?run through tools/vm/run.sh}"
 lanes=${FAULTS_LANES:-2}
+B=${BUILD:-build}   # build directory of the binaries (test_faults.sh passes its own)
 for ((l = 0; l < lanes; l++)); do
   for i in $((2 * l)) $((2 * l + 1)); do
     ip link show "vcan$i" >/dev/null 2>&1 || { ip link add dev "vcan$i" type vcan && ip link set up "vcan$i"; } \
@@ -43,16 +44,16 @@ run_case() {
   echo "# faults: case $name" >&2
   candump -d -r 16777216 -L "$ifa" >"$d/bus.log" 2>"$d/candump.err" &
   local dump_pid=$!
-  build/bin/canfault -a "$ifa" -b "$ifb" --stats "$d/gw.stats" --ready "$d/gw.ready" \
+  "$B"/bin/canfault -a "$ifa" -b "$ifb" --stats "$d/gw.stats" --ready "$d/gw.ready" \
     --trigger-file "$d/trigger" "$@" 2>"$d/gw.log" &
   local gw_pid=$!
   wait_file "$d/gw.ready" 50 || echo "faults: $name: gateway not ready" >&2
-  build/bin/sim "$scene" --can "$ifb" --lockstep --rate "$rate" --report "$d/report.json" --settle 0.2 \
+  "$B"/bin/sim "$scene" --can "$ifb" --lockstep --rate "$rate" --report "$d/report.json" --settle 0.2 \
     --gripper-width 0.06 >"$d/sim.log" 2>&1 &
   local sim_pid=$!
   for _ in $(seq 100); do grep -q "^sim: .* pieces" "$d/sim.log" 2>/dev/null && break; sleep 0.1; done
   local lcm=(--no-lcm); [ -n "$lcm_url" ] && lcm=(--lcm "$lcm_url")
-  build/bin/executive --can "$ifa" "$plan" --lockstep --rate "$rate" --realtime-priority off "${lcm[@]}" \
+  "$B"/bin/executive --can "$ifa" "$plan" --lockstep --rate "$rate" --realtime-priority off "${lcm[@]}" \
     --feedback-timeout-ms "$fb_to" --heartbeat-timeout-ms "$hb_to" --recorder "$d/recorder.txt" \
     >"$d/exec.log" 2>&1 &
   local exec_pid=$! flood_pid=
@@ -61,7 +62,7 @@ run_case() {
       date +%s.%N >"$d/act.t"
       case "$action" in
         kill-sim) kill -KILL "$sim_pid" ;;
-        estop) build/bin/exec-cmd estop --sender faults --lcm "$lcm_url" >"$d/cmd.log" 2>&1 ;;
+        estop) "$B"/bin/exec-cmd estop --sender faults --lcm "$lcm_url" >"$d/cmd.log" 2>&1 ;;
         term-exec) kill -TERM "$exec_pid" ;;
         flood) cangen "$ifa" -I 7FF -L 8 -D i -g 1 >/dev/null 2>"$d/cangen.err" & flood_pid=$! ;;
       esac
@@ -88,7 +89,7 @@ run_bad() {
   candump -d -r 16777216 -L "$ifa" >"$d/bus.log" 2>"$d/candump.err" &
   local dump_pid=$!
   sleep 0.3
-  build/bin/executive --can "$ifa" "$plan" --lockstep --no-lcm --realtime-priority off >"$d/exec.log" 2>&1
+  "$B"/bin/executive --can "$ifa" "$plan" --lockstep --no-lcm --realtime-priority off >"$d/exec.log" 2>&1
   echo $? >"$d/exec.rc"
   sleep 0.3
   stop_pid "$dump_pid" INT
@@ -105,7 +106,7 @@ run_gw_seed() {
     k=$((k + 1))
     candump -d -r 16777216 -L "$ifb" >"$d/b$k.log" 2>/dev/null &
     local dump_pid=$!
-    build/bin/canfault -a "$ifa" -b "$ifb" --seed "$seed" --drop 20 --dup 10 --bad-dlc 10 --bad-dlc-replace \
+    "$B"/bin/canfault -a "$ifa" -b "$ifb" --seed "$seed" --drop 20 --dup 10 --bad-dlc 10 --bad-dlc-replace \
       --stats "$d/gw$k.stats" --ready "$d/gw$k.ready" 2>"$d/gw$k.log" &
     local gw_pid=$!
     wait_file "$d/gw$k.ready" 50

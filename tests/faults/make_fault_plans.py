@@ -12,6 +12,7 @@ joint value and line target comes from that generator's kinematics:
   short.wpf      from home: squeeze, pick, line up 5 cm (the piece is held
                  during the lift and at the end)
   joint_lift.wpf the same lift as a joint segment to the pre-grasp q
+                 (case obstacle_joint)
 
 usage: make_fault_plans.py ONE_PIECE.wpf SCENE.yaml SHAPE_EXTENT OUTDIR"""
 import re
@@ -67,8 +68,8 @@ def main():
         f.write("# fault suite: short pick-lift-set-down plan (tests/faults/make_fault_plans.py)\n")
         f.write("\n".join(hdr + body) + "\n")
 
-    # The same lift as a joint segment (known failing case obstacle_joint: a
-    # blocked joint segment must fault as well).
+    # The same lift as a joint segment (case obstacle_joint: a blocked joint
+    # segment faults by the executive's joint following bound).
     pre1 = [ln for ln in segs[1] if ln.split()[0] == "q"][-1]
     with open(out + "/joint_lift.wpf", "w") as f:
         f.write("# fault suite: squeeze, pick, joint lift (tests/faults/make_fault_plans.py)\n")

@@ -11,15 +11,17 @@
 #     (tests/faults/bus_check on the candump log);
 #   - no setpoint outside the joint position / velocity / acceleration limits
 #     of common/kin/ur5e_kin.h (bus_check decodes every frame with the codec);
+#   - the hold reaches rest: the executive's last setpoint at zero velocity,
+#     its "hold at rest" line (or, where the sim stopped answering, "the sim
+#     stopped answering"), and the sim's last velocity frames on the bus below
+#     the executive's rest speed;
 #   - the held piece still held in the sim's report (where the sim survives);
 #   - case-specific counts (frames the gateway dropped, duplicated, corrupted
 #     or injected; frames the executive rejected).
 # Plans: the HIL generator's one-piece plan cut to squeeze + pick + lift
 # (tests/faults/make_fault_plans.py); bad plans: make_bad_plans.py.
-# FAULTS_CASES="..." runs a subset; the work files stay in build/tests/faults.
-# Known failing, by hand only (see tests/faults/README.md):
-#   FAULTS_CASES=obstacle_joint      a joint segment blocked by the obstacle
-#   FAULTS_REQUIRE_REST=1            the executive's hold setpoints reach rest
+# FAULTS_CASES="..." runs a subset; the work files stay in $BUILD/tests/faults
+# (BUILD defaults to build; the binaries are taken from the same directory).
 set -u
 cd "$(dirname "${BASH_SOURCE[0]}")/../.." || exit 1
 B=${BUILD:-build}
@@ -42,11 +44,11 @@ else nok "fault plan passes executive --check" "$(tail -n 2 "$work/check.log")";
 
 # (the case "baseline", the plan without a fault, is left out by default: the
 # tolerated cases end in DONE as well)
-cases=${FAULTS_CASES:-"kill_sim stall drop30 badframes dupreorder flood obstacle estop term_exec
+cases=${FAULTS_CASES:-"kill_sim stall drop30 badframes dupreorder flood obstacle obstacle_joint estop term_exec
   gw_seed bad_out_of_limit bad_nan bad_truncated bad_wrong_robot bad_unknown_keyword"}
 t0=$(date +%s)
 # shellcheck disable=SC2086
-VM_SMP=${VM_SMP:-2} VM_MEM=${VM_MEM:-1024} tools/vm/run.sh --timeout "${FAULTS_TIMEOUT:-900}" -- \
+VM_SMP=${VM_SMP:-2} VM_MEM=${VM_MEM:-1024} tools/vm/run.sh --timeout "${FAULTS_TIMEOUT:-900}" --env BUILD="$B" -- \
   bash tests/faults/faults_inside.sh "$work" "$out" $cases >"$work/vm.log" 2>&1
 vm_rc=$?
 echo "# VM run: $(( $(date +%s) - t0 )) s wall for: $(echo $cases)"
@@ -94,7 +96,7 @@ expect = {
     "drop30":     dict(rc=1, codes=(FEEDBACK,), gw=("dropped", 1)),
     "kill_sim":   dict(rc=1, codes=(FEEDBACK, HEARTBEAT), sim_dead=True),
     "obstacle":   dict(rc=1, codes=(TRACKING,)),
-    # known failing, by hand only (FAULTS_CASES=obstacle_joint): no tracking check on joint segments
+    # the joint following bound of the limit layer (joint segments have no TCP tracking check)
     "obstacle_joint": dict(rc=1, codes=(TRACKING,)),
     "estop":      dict(rc=3, codes=(ESTOP,)),
     "term_exec":  dict(rc=1, codes=(SIGNAL,)),
@@ -171,12 +173,25 @@ for c in cases:
             "safe_delay_ticks %d (decelerating setpoints and NMT HOLD from the emergency's tick)" % sd)
         print("# %s: fault-to-safe %d ticks = %.1f ms at %g Hz; last setpoint speed %s rad/s%s" %
               (c, sd, 1e3 * sd / rate, rate, bus.get("final_qd_rad_s"), lat))
-        if os.environ.get("FAULTS_REQUIRE_REST") == "1":
-            # known failing (by hand only): in lockstep the executive stops sending the
-            # hold after a few ticks when the sim answers slower than a tick + 1 ms
-            fq = float(bus.get("final_qd_rad_s", "-1"))
-            res(0 <= fq <= 2 * float(bus.get("vel_tol_rad_s", "0")),
-                c + ": the executive's hold setpoints reach rest", "last setpoint speed %.4f rad/s" % fq)
+        # Hold to rest: the commanded hold ends at zero velocity (bus), the executive
+        # says where its hold ended, and the sim's own last velocity frames agree.
+        fq = float(bus.get("final_qd_rad_s", "-1"))
+        res(0 <= fq <= 2 * float(bus.get("vel_tol_rad_s", "0")),
+            c + ": the executive's hold setpoints reach rest", "last setpoint speed %.4f rad/s" % fq)
+        hm = re.search(r"^executive: hold (at rest|commanded at rest, the sim stopped answering|NOT at rest\S*[^\n]*?) "
+                       r"after (\d+) hold ticks \(measured speed ([0-9.]+) rad/s, rest below ([0-9.eE+-]+) rad/s\)", elog, re.M)
+        want = ("commanded at rest, the sim stopped answering",) if e.get("sim_dead") else \
+               ("at rest", "commanded at rest, the sim stopped answering") if c == "drop30" else ("at rest",)
+        res(hm is not None and hm.group(1) in want, "%s: executive's hold ended: %s" % (c, " or ".join(want)),
+            hm.group(0) if hm else "no 'executive: hold ...' line")
+        if hm:
+            mq = float(bus.get("final_meas_qd_rad_s", "-1"))
+            print("# %s: hold to rest %s ticks = %.0f ms of sim time (%s); sim's last velocity frame %.4f rad/s" %
+                  (c, hm.group(2), 1e3 * int(hm.group(2)) / rate, hm.group(1), mq))
+            if not e.get("sim_dead"):
+                res(0 <= mq < float(hm.group(4)),
+                    "%s: the sim's last velocity frames show the arm at rest (%.4f < %s rad/s)" % (c, mq, hm.group(4)),
+                    "final_meas_qd_rad_s %.4f" % mq)
         rec = re.search(r"flight recorder: (\S+)", fault_line)
         res(rec is not None and os.path.exists(rec.group(1)) and "reason:" in read(rec.group(1)),
             c + ": fault on stderr names a flight recorder dump that exists", fault_line[:200])
