@@ -8,7 +8,11 @@
 #   make install PREFIX=/usr/local
 #   make clean
 
-# BUILD=DIR puts every output under DIR (e.g. a separate SAN=1 build).
+# BUILD=DIR puts every output under DIR. SAN=1 defaults to build-san/, so the
+# sanitized objects never mix with build/'s (make does not track flags).
+ifeq ($(SAN),1)
+BUILD   ?= build-san
+endif
 BUILD   ?= build
 BIN     := $(BUILD)/bin
 OBJ     := $(BUILD)/obj

@@ -19,7 +19,7 @@ vm-setup:
 # File-based variant for TEST_DEPS: rebuilt only when the inputs change.
 $(VM_STAMP): tools/vm/setup.sh tools/vm/init
 	bash tools/vm/setup.sh
-	@touch $@
+	@mkdir -p $(dir $@) && touch $@
 vm-assets: $(VM_STAMP)
 
 hil: $(filter $(BIN)/sim $(BIN)/executive,$(BINS)) vm-assets
