@@ -47,6 +47,15 @@ def main():
     return 1 if failures else 0
 
 
+def built_with_asan(exe):
+    """True when exe links the ASan runtime (a SAN=1 build)."""
+    try:
+        res = subprocess.run(["ldd", exe], capture_output=True, text=True, timeout=30)
+    except OSError:
+        return False
+    return "libasan" in res.stdout
+
+
 def parser_unit():
     # The summary line as planner/main.cpp prints it, with distinct numbers.
     line = ("planner: planned formation9 with paper in 0.512 s (task 0.021 s): 3 stages, 1 re-grasps, 17 segments; "
@@ -154,16 +163,27 @@ def run_all(build, scratch, out):
                   "counted %d" % j["allocations_in_loop"])
     else:
         check(False, "exec_bench --inject-alloc wrote its JSON", res.stderr[-300:])
+    # callgrind cannot run an ASan binary (SAN=1): its instruction counts are
+    # skipped then, everything else is still checked.
+    asan = built_with_asan(exe)
     for kind in ("joint", "line"):
         t = E["ticks"][kind]
-        if shutil.which("valgrind"):
+        if asan:
+            print("ok - callgrind counted instructions of %s-segment ticks # SKIP %s is built with ASan (SAN=1); "
+                  "callgrind cannot run it" % (kind, os.path.relpath(exe, REPO)))
+        elif shutil.which("valgrind"):
             check(t.get("instructions_per_tick", 0) > 0 and t.get("callgrind_ticks") == 20,
                   "callgrind counted instructions of %s-segment ticks" % kind, str(t))
         check(t.get("native_ticks") == 200, "exec_bench ticks ran 200 %s-segment ticks" % kind, str(t))
-    check(E["ticks"]["line"].get("instructions_per_tick", 1) > E["ticks"]["joint"].get("instructions_per_tick", 0),
-          "a line tick (Jacobian controller) costs more instructions than a joint tick",
-          "%s vs %s" % (E["ticks"]["line"].get("instructions_per_tick"),
-                        E["ticks"]["joint"].get("instructions_per_tick")))
+    if asan:
+        print("ok - a line tick (Jacobian controller) costs more instructions than a joint tick # SKIP no callgrind "
+              "counts under ASan (SAN=1)")
+    else:
+        check(E["ticks"]["line"].get("instructions_per_tick", 1) >
+              E["ticks"]["joint"].get("instructions_per_tick", 0),
+              "a line tick (Jacobian controller) costs more instructions than a joint tick",
+              "%s vs %s" % (E["ticks"]["line"].get("instructions_per_tick"),
+                            E["ticks"]["joint"].get("instructions_per_tick")))
 
     # --- sim
     S = json.load(open(os.path.join(out, "data", "sim.json")))
