@@ -21,22 +21,29 @@ struct Rx {
     ur5e_msgs::joint_state_t last_joint;
     ur5e_msgs::piece_poses_t last_pieces;
     ur5e_msgs::sim_status_t last_status;
-    void on_joint(const lcm::ReceiveBuffer *, const std::string &, const ur5e_msgs::joint_state_t *m)
-    {
-        joint++;
-        last_joint = *m;
-    }
-    void on_pieces(const lcm::ReceiveBuffer *, const std::string &, const ur5e_msgs::piece_poses_t *m)
-    {
-        pieces++;
-        last_pieces = *m;
-    }
-    void on_status(const lcm::ReceiveBuffer *, const std::string &, const ur5e_msgs::sim_status_t *m)
-    {
-        status++;
-        last_status = *m;
-    }
 };
+
+// Plain functions with a context (LCM::subscribeFunction), not member
+// functions (LCM::subscribe): LCM's binding calls those through a pointer to
+// member, and GCC 12's -fsanitize=vptr instrumentation of such a call reads a
+// stack slot it never wrote on the non-virtual path (SAN=1 then reported
+// "member access within misaligned address" in lcm-cpp-impl.hpp:88 and could
+// crash; reproduced without LCM, clean under clang and -fno-sanitize=vptr).
+static void on_joint(const lcm::ReceiveBuffer *, const std::string &, const ur5e_msgs::joint_state_t *m, Rx *rx)
+{
+    rx->joint++;
+    rx->last_joint = *m;
+}
+static void on_pieces(const lcm::ReceiveBuffer *, const std::string &, const ur5e_msgs::piece_poses_t *m, Rx *rx)
+{
+    rx->pieces++;
+    rx->last_pieces = *m;
+}
+static void on_status(const lcm::ReceiveBuffer *, const std::string &, const ur5e_msgs::sim_status_t *m, Rx *rx)
+{
+    rx->status++;
+    rx->last_status = *m;
+}
 
 int main()
 {
@@ -49,9 +56,9 @@ int main()
         return tap_done();
     }
     Rx rx;
-    sub.subscribe("SIM_JOINT_STATE", &Rx::on_joint, &rx);
-    sub.subscribe("SIM_PIECE_POSES", &Rx::on_pieces, &rx);
-    sub.subscribe("SIM_STATUS", &Rx::on_status, &rx);
+    sub.subscribeFunction("SIM_JOINT_STATE", &on_joint, &rx);
+    sub.subscribeFunction("SIM_PIECE_POSES", &on_pieces, &rx);
+    sub.subscribeFunction("SIM_STATUS", &on_status, &rx);
     const scene::Scene sc = simtest::make_scene(simtest::seven_pieces_yaml(0.3, -0.3));
     sim::World w(sc, sim::WorldParams(), 0.06);
     sim::LcmPublisher pub;
