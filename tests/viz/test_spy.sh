@@ -15,7 +15,12 @@
 # speed (lcm-logplayer -s; a lockstep log spans the wall time of its run).
 set -u
 cd "$(dirname "$0")/../.."
-art=build/tests/viz/spy
+# The probe jar and the artefacts under $BUILD (the Makefile exports it;
+# build-san under SAN=1); the venv, the python types and the type jar that
+# tools/viz reads are build/'s.
+build=${BUILD:-build}
+case "$build" in /*) abs_build=$build ;; *) abs_build=$(pwd)/$build ;; esac
+art=$build/tests/viz/spy
 py=build/venv/bin/python
 fail() { echo "not ok - $1"; exit 1; }
 
@@ -23,7 +28,7 @@ if [ "${1:-}" != --inside ]; then
   for f in /usr/bin/Xvfb /usr/bin/import /usr/bin/lcm-spy /usr/bin/lcm-logplayer /usr/share/java/jchart2d.jar; do
     [ -e "$f" ] || fail "prerequisites: $f missing (make deps: xvfb imagemagick liblcm-java libjchart2d-java)"
   done
-  for f in build/java/ur5e_msgs.jar build/tests/viz/spyprobe.jar "$py" build/gen/python/ur5e_msgs/__init__.py; do
+  for f in build/java/ur5e_msgs.jar "$build/tests/viz/spyprobe.jar" "$py" build/gen/python/ur5e_msgs/__init__.py; do
     [ -e "$f" ] || fail "prerequisites: $f missing (make viz $f)"
   done
   rm -rf "$art" && mkdir -p "$art" || fail "cannot create $art"
@@ -55,7 +60,7 @@ for _ in $(seq 100); do [ -s "$art/display" ] && break; sleep 0.1; done
 export DISPLAY=":$(head -n1 "$art/display")"
 echo "# Xvfb on $DISPLAY"
 
-SPY_JAVA_OPTIONS="-javaagent:$(pwd)/build/tests/viz/spyprobe.jar=$(pwd)/$art" \
+SPY_JAVA_OPTIONS="-javaagent:$abs_build/tests/viz/spyprobe.jar=$abs_build/tests/viz/spy" \
   bash tools/viz/spy.sh --url "$url" >"$art/spy.log" 2>&1 &
 pids+=($!)
 for _ in $(seq 1200); do [ -e "$art/ready" ] || [ -e "$art/error" ] && break; sleep 0.1; done

@@ -63,13 +63,16 @@ def colour_present(png, hex_colour, hue_tol_deg=22.0, min_pixels=30):
 
 
 def main():
-    tmp = tempfile.mkdtemp(prefix="viz-test-", dir=os.path.join(repo, "build"))
-    art = os.path.join(repo, "build", "tests", "viz")
+    # Programs and artefacts under $BUILD (the Makefile exports it: build-san
+    # under SAN=1); the tools themselves read build/'s venv, types and libkin.
+    build = os.path.join(repo, os.environ.get("BUILD") or "build")
+    art = os.path.join(build, "tests", "viz")
     os.makedirs(art, exist_ok=True)
+    tmp = tempfile.mkdtemp(prefix="viz-test-", dir=build)
 
     # ---- the plan ----------------------------------------------------------
     plan = os.path.join(tmp, "two_pieces.wpf")
-    planner = os.path.join(repo, "build", "bin", "planner")
+    planner = os.path.join(build, "bin", "planner")
     source = None
     if os.access(planner, os.X_OK):
         try:
@@ -77,7 +80,7 @@ def main():
         except OSError as e:   # e.g. being relinked right now
             r = subprocess.CompletedProcess([planner], 126, "", str(e))
         if r.returncode == 0 and os.path.exists(plan):
-            source = "build/bin/planner"
+            source = os.path.relpath(planner, repo)
         else:
             print(f"# planner exit {r.returncode} ({r.stderr.strip().splitlines()[-1:] if r.stderr else ''}); "
                   f"using the kept plan tests/viz/two_pieces.wpf")
