@@ -6,6 +6,7 @@
 set -u
 scene=$1 plan=$2 out=$3 mode=$4 rate=${5:-500}
 iface=${VCAN_IFACE:?run through tools/vm/run.sh}
+build=${BUILD:-build}
 mkdir -p "$out"
 rm -f "$out/report.json" "$out/status"
 lock=(); prio=try
@@ -14,12 +15,12 @@ if [ "$mode" = lockstep ]; then lock=(--lockstep); prio=off; fi
 # costs time and the assertions read the report.
 lcm=()
 [ "${HIL_SIM_LCM:-0}" = 1 ] && [ -n "${LCM_DEFAULT_URL:-}" ] && lcm=(--lcm "$LCM_DEFAULT_URL")
-build/bin/sim "$scene" --can "$iface" "${lock[@]}" --rate "$rate" --report "$out/report.json" "${lcm[@]}" \
+"$build/bin/sim" "$scene" --can "$iface" "${lock[@]}" --rate "$rate" --report "$out/report.json" "${lcm[@]}" \
   >"$out/sim.log" 2>&1 &
 sim_pid=$!
 # The executive waits for the nodes' heartbeats itself; give the sim time to load.
 for _ in $(seq 50); do grep -q "^sim: .* pieces" "$out/sim.log" 2>/dev/null && break; sleep 0.1; done
-build/bin/executive --can "$iface" "$plan" "${lock[@]}" --rate "$rate" --realtime-priority "$prio" \
+"$build/bin/executive" --can "$iface" "$plan" "${lock[@]}" --rate "$rate" --realtime-priority "$prio" \
   --recorder "$out/flight-recorder.txt" >"$out/executive.log" 2>&1
 exec_rc=$?
 # The sim ends by itself at the end of the plan (the executive's READY heartbeat

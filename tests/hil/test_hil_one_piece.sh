@@ -10,7 +10,8 @@
 # wall clock (not under TCG emulation, which is reported as a skip).
 set -u
 cd "$(dirname "${BASH_SOURCE[0]}")/../.." || exit 1
-out=build/tests/hil/one_piece
+build=${BUILD:-build}   # the Makefile exports BUILD (build-san under SAN=1)
+out=$build/tests/hil/one_piece
 scene=tests/hil/one_piece.yaml
 plan=$out/one_piece.wpf
 rm -rf "$out" && mkdir -p "$out"
@@ -18,13 +19,13 @@ fail=0
 ok() { echo "ok - $1"; }
 nok() { echo "not ok - $1: $2"; fail=1; }
 
-if ! build/tests/hil/make_one_piece_plan "$scene" "$plan" 2>"$out/plangen.log"; then
+if ! "$build/tests/hil/make_one_piece_plan" "$scene" "$plan" 2>"$out/plangen.log"; then
   nok "one-piece plan generated" "$(cat "$out/plangen.log")"; exit 1
 fi
-if build/bin/executive --check "$plan" >"$out/check.log" 2>&1; then ok "one-piece plan passes executive --check"
+if "$build/bin/executive" --check "$plan" >"$out/check.log" 2>&1; then ok "one-piece plan passes executive --check"
 else nok "one-piece plan passes executive --check" "$(tail -n 3 "$out/check.log")"; exit 1; fi
 
-VM_SMP=${VM_SMP:-2} tools/vm/run.sh --timeout "${HIL_TIMEOUT:-1200}" -- bash tests/hil/hil_one_piece_inside.sh \
+VM_SMP=${VM_SMP:-2} tools/vm/run.sh --timeout "${HIL_TIMEOUT:-1200}" --env BUILD="$build" -- bash tests/hil/hil_one_piece_inside.sh \
   "$scene" "$plan" "$out" >"$out/vm.log" 2>&1
 vm_rc=$?
 [ "$vm_rc" -eq 0 ] || { nok "vcan harness ran" "exit $vm_rc; $(tail -n 5 "$out/vm.log")"; exit 1; }
