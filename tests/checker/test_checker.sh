@@ -4,15 +4,17 @@
 # planner at test time (formation3, seed 1).
 set -u
 cd "$(dirname "$0")/../.."
-chk="build/bin/plan_check --quiet"
+# build dir from the Makefile (BUILD, build-san under SAN=1), default build
+build=${BUILD:-build}
+chk="$build/bin/plan_check --quiet"
 scene=scenes/formation3.yaml
-dir=build/tests/checker
+dir=$build/tests/checker
 mkdir -p "$dir"
 fails=0
 ok()  { echo "ok - $1"; }
 bad() { echo "not ok - $1"; fails=$((fails + 1)); }
 
-if ! build/bin/planner "$scene" -o "$dir/good.wpf" --seed 1 --time-limit 60 2>"$dir/planner.log"; then
+if ! "$build/bin/planner" "$scene" -o "$dir/good.wpf" --seed 1 --time-limit 60 2>"$dir/planner.log"; then
   bad "planner produced a plan for $scene (see $dir/planner.log)"; exit 1
 fi
 if out=$($chk "$scene" "$dir/good.wpf" 2>&1); then ok "checker accepts the planner's plan: ${out#ok - }"

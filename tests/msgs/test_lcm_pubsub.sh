@@ -3,7 +3,8 @@
 # own loopback only, so no datagram can leave the machine (TTL 0 as well).
 set -u
 cd "$(dirname "$0")/../.."
-bin=build/bin/tests/msgs/test_lcm_pubsub
+# build dir from the Makefile (BUILD, build-san under SAN=1), default build
+bin=${BUILD:-build}/bin/tests/msgs/test_lcm_pubsub
 if ! unshare -n true 2>/dev/null; then
   echo "not ok - lcm pub/sub: cannot create a network namespace (unshare -n needs root or user namespaces)"
   exit 1

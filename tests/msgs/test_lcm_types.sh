@@ -5,9 +5,11 @@
 # as lcm-spy would). No network is used.
 set -u
 cd "$(dirname "$0")/../.."
-BIN=build/bin/tests/msgs
-GEN=build/gen
-JAR=build/java/ur5e_msgs.jar
+# build dir from the Makefile (BUILD, build-san under SAN=1), default build
+build=${BUILD:-build}
+BIN=$build/bin/tests/msgs
+GEN=$build/gen
+JAR=$build/java/ur5e_msgs.jar
 LCMJAR=/usr/share/java/lcm.jar
 fail=0
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/lcm_types.XXXXXX") || { echo "not ok - mktemp failed"; exit 1; }

@@ -8,7 +8,7 @@
 set -u
 result_dir=${1:?usage: guest_checks.sh RESULT_DIR}
 iface=${VCAN_IFACE:-}
-bin=build/tests/vm
+bin=${BUILD:-build}/tests/vm   # BUILD passed in by test_vcan_vm.sh
 frames=${TEST_VM_FRAMES:-20000}
 failed=0
 pass() { echo "ok - $1"; }

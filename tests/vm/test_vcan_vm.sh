@@ -11,16 +11,18 @@ failed=0
 pass() { echo "ok - $1"; }
 fail() { echo "not ok - $1: $2"; failed=$((failed + 1)); }
 
-res=build/tests/vm/result.$$
+# build dir from the Makefile (BUILD, build-san under SAN=1), default build
+build=${BUILD:-build}
+res=$build/tests/vm/result.$$
 rm -rf "$res"; mkdir -p "$res"
 token="vmtest-$$-$RANDOM"
-for b in build/tests/vm/can_stream build/tests/vm/lcm_roundtrip; do
+for b in "$build/tests/vm/can_stream" "$build/tests/vm/lcm_roundtrip"; do
   [ -x "$b" ] || { fail "test programs built" "$b missing (make $b)"; exit 1; }
 done
 
 # 1. the guest checks, many per boot
 start=$(date +%s.%N)
-"$run" --env TEST_VM_TOKEN="$token" -- bash tests/vm/guest_checks.sh "$res"
+"$run" --env TEST_VM_TOKEN="$token" --env BUILD="$build" -- bash tests/vm/guest_checks.sh "$res"
 rc=$?
 echo "# guest checks: exit $rc after $(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN{printf "%.1f", b-a}') s"
 if [ "$rc" -eq 0 ]; then pass "guest checks exit 0"; else fail "guest checks" "run.sh exited $rc"; fi

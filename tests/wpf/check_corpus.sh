@@ -8,7 +8,8 @@
 #  - a missing file: exit 2; bad usage: exit 2.
 set -u
 cd "$(dirname "$0")/../.."
-exe=build/bin/executive
+# build dir from the Makefile (BUILD, build-san under SAN=1), default build
+exe=${BUILD:-build}/bin/executive
 fails=0
 ok()  { echo "ok - $1"; }
 bad() { echo "not ok - $1: $2"; fails=$((fails + 1)); }
