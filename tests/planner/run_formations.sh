@@ -8,23 +8,24 @@
 #   - bad input exits 2 with the scene error; an infeasible scene (a goal out
 #     of reach) exits 3 naming the piece and the stage, within the time limit;
 #   - the baseline (--algorithm baseline) plans one formation, checked alike.
-# Runs two planners at a time. Usage: run_formations.sh [SEEDS] (default 20;
-# 5 when the planner is built with ASan, SAN=1, where a plan costs ~10x).
+# Runs two planners at a time. Usage: run_formations.sh [SEEDS] (default 20).
+# With a planner built with ASan (SAN=1), where a plan costs 10-50x as much
+# (measured: formation5 up to 21 s on a loaded machine), 5 seeds per formation
+# and a 90 s time limit (a bound, not a speed target), said in the output.
 # Env: BIN (default $BUILD/bin, BUILD default build), PLANNER_TIME_LIMIT
-# (default 20 s per plan).
+# (default 20 s per plan, 90 s under ASan).
 set -u
 BIN=${BIN:-${BUILD:-build}/bin}
-LIMIT=${PLANNER_TIME_LIMIT:-20}
 PLANNER=$BIN/planner
 CHECK=$BIN/plan_check
 EXEC=$BIN/executive
-if [ -n "${1:-}" ]; then
-  SEEDS=$1
-elif ldd "$PLANNER" 2>/dev/null | grep -q libasan; then
-  SEEDS=5
-  echo "# $PLANNER is built with ASan (SAN=1): $SEEDS seeds per formation instead of 20, every plan still checked"
+if ldd "$PLANNER" 2>/dev/null | grep -q libasan; then
+  SEEDS=${1:-5}
+  LIMIT=${PLANNER_TIME_LIMIT:-90}
+  echo "# $PLANNER is built with ASan (SAN=1): $SEEDS seeds per formation (not 20) and a $LIMIT s time limit per plan; every plan still checked"
 else
-  SEEDS=20
+  SEEDS=${1:-20}
+  LIMIT=${PLANNER_TIME_LIMIT:-20}
 fi
 tmp=$(mktemp -d /tmp/planner_test.XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
