@@ -544,14 +544,18 @@ void World::apply_controls()
         const double r0 = dJointGetSliderPositionRate(slider_[0]), r1 = dJointGetSliderPositionRate(slider_[1]);
         ed = 0.5 * (r0 - r1);
     }
-    const double bias = params_.centring_k_n_m * e + params_.centring_d_n_s_m * ed;
+    // Only a squeeze (commanded narrower than the opening) is centred: an
+    // open hand holds each finger on its own position loop at full force.
+    const bool squeezing = grip_width_cmd_m_ < grip_.width_m - 1e-4;
+    const double bias = squeezing ? params_.centring_k_n_m * e + params_.centring_d_n_s_m * ed : 0.0;
+    const double force_floor_n = params_.centring_force_floor_fraction * grip_force_cmd_n_;
     for (int s = 0; s < 2; s++) {
         const double pos = dJointGetSliderPosition(slider_[s]);
         const double v = clampd(params_.finger_kp_1_s * (target - pos), -params_.finger_speed_m_s, params_.finger_speed_m_s);
         // Finger 0 pushes towards +y: a grip centre offset to +y (e > 0) takes force from it.
         const double f = grip_force_cmd_n_ + (s == 0 ? -bias : bias);
         dJointSetSliderParam(slider_[s], dParamVel, v);
-        dJointSetSliderParam(slider_[s], dParamFMax, clampd(f, 0.0, params_.finger_force_max_n));
+        dJointSetSliderParam(slider_[s], dParamFMax, clampd(f, force_floor_n, params_.finger_force_max_n));
     }
 
     // Pads: rate feedforward plus angle feedback.

@@ -82,6 +82,10 @@ struct WorldParams {
     double finger_force_max_n = 40.0;  // FMax after the centring bias, upper clamp [N]
     double centring_k_n_m = 2e4;       // centring bias on grip-centre offset [N/m]
     double centring_d_n_s_m = 100.0;   // centring bias on its rate [N s/m]
+    // A finger's FMax never drops below this fraction of the squeeze force:
+    // a finger with no force is free, and the arm's own accelerations (2.8
+    // rad/s about the base) would slide it shut while the hand is open.
+    double centring_force_floor_fraction = 0.5;
     double pad_kp_1_s = 50.0;          // pad rate = r_rate_cmd + kp * (r_cmd - r) [1/s]
     double pad_torque_max_n_m = 2.0;   // pad motor FMax [N m]
     double pad_rate_max_rad_s = 3.0;   // pad motor rate clamp [rad/s]
