@@ -41,41 +41,6 @@ static int chol_solve6(const double A_in[36], const double b[6], double x[6])
 
 /* Smallest eigenvalue of a symmetric 6x6 matrix by cyclic Jacobi rotations
  * (a fixed number of sweeps: bounded time). */
-static double sym6_min_eig(const double S_in[36])
-{
-    double S[36];
-    memcpy(S, S_in, sizeof S);
-    for (int sweep = 0; sweep < 12; sweep++) {
-        double off = 0.0;
-        for (int p = 0; p < 6; p++)
-            for (int q = p + 1; q < 6; q++) off += S[6 * p + q] * S[6 * p + q];
-        if (off < 1e-30) break;
-        for (int p = 0; p < 6; p++) {
-            for (int q = p + 1; q < 6; q++) {
-                double apq = S[6 * p + q];
-                if (fabs(apq) < 1e-300) continue;
-                double theta = (S[6 * q + q] - S[6 * p + p]) / (2.0 * apq);
-                double t = (theta >= 0 ? 1.0 : -1.0) / (fabs(theta) + sqrt(theta * theta + 1.0));
-                double c = 1.0 / sqrt(t * t + 1.0), s = t * c;
-                for (int k = 0; k < 6; k++) {   /* S = G^T S G */
-                    double skp = S[6 * k + p], skq = S[6 * k + q];
-                    S[6 * k + p] = c * skp - s * skq;
-                    S[6 * k + q] = s * skp + c * skq;
-                }
-                for (int k = 0; k < 6; k++) {
-                    double spk = S[6 * p + k], sqk = S[6 * q + k];
-                    S[6 * p + k] = c * spk - s * sqk;
-                    S[6 * q + k] = s * spk + c * sqk;
-                }
-            }
-        }
-    }
-    double m = S[0];
-    for (int i = 1; i < 6; i++)
-        if (S[7 * i] < m) m = S[7 * i];
-    return m;
-}
-
 /* ---- rotations ---------------------------------------------------------- */
 
 /* Rotation vector of the 3x3 rotation R (row-major, stride 4 inside a pose). */
@@ -205,24 +170,11 @@ void jctrl_tcp_pose(const jctrl_params_t *p, const double q[UR5E_DOF], double T_
     kin_mat_mul(T_bf, p->T_flange_tcp, T_base_tcp);
 }
 
-static double sigma_min_of(const double J[36])
-{
-    double JtJ[36];
-    for (int r = 0; r < 6; r++)
-        for (int c = 0; c < 6; c++) {
-            double s = 0;
-            for (int k = 0; k < 6; k++) s += J[6 * k + r] * J[6 * k + c];
-            JtJ[6 * r + c] = s;
-        }
-    double l = sym6_min_eig(JtJ);
-    return l > 0.0 ? sqrt(l) : 0.0;
-}
-
 double jctrl_sigma_min(const jctrl_params_t *p, const double q[UR5E_DOF])
 {
     double J[36];
     ur5e_jacobian(q, p->T_flange_tcp, J);
-    return sigma_min_of(J);
+    return ur5e_sigma_min(J);
 }
 
 int jctrl_step(const jctrl_params_t *p, const double q_meas[UR5E_DOF], const double T_ref[16],
@@ -245,7 +197,7 @@ int jctrl_step(const jctrl_params_t *p, const double q_meas[UR5E_DOF], const dou
     rot_error_world(T_ref, T_meas, e_rot);
     info->pos_err_m = sqrt(e_pos[0] * e_pos[0] + e_pos[1] * e_pos[1] + e_pos[2] * e_pos[2]);
     info->rot_err_rad = sqrt(e_rot[0] * e_rot[0] + e_rot[1] * e_rot[1] + e_rot[2] * e_rot[2]);
-    info->sigma_min = sigma_min_of(J);
+    info->sigma_min = ur5e_sigma_min(J);
 
     if (info->sigma_min < p->sigma_singular) {
         /* Report, never pass through: decelerate to rest (within the limits), no new motion. */

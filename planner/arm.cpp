@@ -109,11 +109,11 @@ void Arm::jacobian(const Q &q, Eigen::Matrix<double, 6, 6> &J) const {
 }
 
 double Arm::sigma_min(const Q &q) const {
-    Eigen::Matrix<double, 6, 6> J;
-    jacobian(q, J);
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> es(J.transpose() * J, Eigen::EigenvaluesOnly);
-    const double l = es.eigenvalues()(0);
-    return l > 0.0 ? std::sqrt(l) : 0.0;
+    // One implementation for every program (common/kin); a rotation of the
+    // base does not change the singular values, so the base-frame J serves.
+    double Jr[36];
+    ur5e_jacobian(q.data(), tcp_in_flange_rm_, Jr);
+    return ur5e_sigma_min(Jr);
 }
 
 Eigen::Matrix<double, 6, 1> pose_error(const Eigen::Isometry3d &current, const Eigen::Isometry3d &target) {

@@ -6,10 +6,8 @@
 
 namespace plan {
 
-// Least smallest singular value of the TCP Jacobian along a line [m/rad]:
-// the executive refuses lines below 0.02 (2 x EXEC_JC_SIGMA_SINGULAR); a
-// margin above that keeps its damping small.
-constexpr double kLineSigmaMin = 0.03;
+// Lines keep the TCP Jacobian's sigma_min above UR5E_SIGMA_LINE_PLAN_M
+// (common/kin: the same thresholds the executive accepts and holds at).
 // The close command is this much below the piece's width [m]: the fingers
 // stall on the piece at their force limit and squeeze it, as a real parallel
 // gripper does (a command equal to the width never builds a grip force).
@@ -127,7 +125,7 @@ bool MotionKit::line(const Q &q0, const Eigen::Isometry3d &T_target, const Momen
         if (why) *why = "rotation too large for one straight line";
         return false;
     }
-    if (arm_.sigma_min(q0) < kLineSigmaMin) {
+    if (arm_.sigma_min(q0) < UR5E_SIGMA_LINE_PLAN_M) {
         if (why) *why = "line starts too close to a singularity for Jacobian tracking";
         return false;
     }
@@ -158,7 +156,7 @@ bool MotionKit::line(const Q &q0, const Eigen::Isometry3d &T_target, const Momen
             if (why) *why = "joint limit";
             return false;
         }
-        if (arm_.sigma_min(q) < kLineSigmaMin) {
+        if (arm_.sigma_min(q) < UR5E_SIGMA_LINE_PLAN_M) {
             if (why) *why = "too close to a singularity for Jacobian tracking";
             return false;
         }

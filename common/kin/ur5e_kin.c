@@ -527,3 +527,52 @@ int ur5e_ik_nearest(const double T[16], const double q_ref[UR5E_DOF], double q_o
     }
     return found ? 0 : -1;
 }
+
+/* Smallest eigenvalue of a symmetric 6x6 matrix by cyclic Jacobi sweeps. */
+static double sym6_min_eig(const double S_in[36])
+{
+    double S[36];
+    memcpy(S, S_in, sizeof S);
+    for (int sweep = 0; sweep < 12; sweep++) {
+        double off = 0.0;
+        for (int p = 0; p < 6; p++)
+            for (int q = p + 1; q < 6; q++) off += S[6 * p + q] * S[6 * p + q];
+        if (off < 1e-30) break;
+        for (int p = 0; p < 6; p++) {
+            for (int q = p + 1; q < 6; q++) {
+                double apq = S[6 * p + q];
+                if (fabs(apq) < 1e-300) continue;
+                double theta = (S[6 * q + q] - S[6 * p + p]) / (2.0 * apq);
+                double t = (theta >= 0 ? 1.0 : -1.0) / (fabs(theta) + sqrt(theta * theta + 1.0));
+                double c = 1.0 / sqrt(t * t + 1.0), s = t * c;
+                for (int k = 0; k < 6; k++) {   /* S = G^T S G */
+                    double skp = S[6 * k + p], skq = S[6 * k + q];
+                    S[6 * k + p] = c * skp - s * skq;
+                    S[6 * k + q] = s * skp + c * skq;
+                }
+                for (int k = 0; k < 6; k++) {
+                    double spk = S[6 * p + k], sqk = S[6 * q + k];
+                    S[6 * p + k] = c * spk - s * sqk;
+                    S[6 * q + k] = s * spk + c * sqk;
+                }
+            }
+        }
+    }
+    double m = S[0];
+    for (int i = 1; i < 6; i++)
+        if (S[7 * i] < m) m = S[7 * i];
+    return m;
+}
+
+double ur5e_sigma_min(const double J[36])
+{
+    double JtJ[36];
+    for (int r = 0; r < 6; r++)
+        for (int c = 0; c < 6; c++) {
+            double s = 0;
+            for (int k = 0; k < 6; k++) s += J[6 * k + r] * J[6 * k + c];
+            JtJ[6 * r + c] = s;
+        }
+    double l = sym6_min_eig(JtJ);
+    return l > 0.0 ? sqrt(l) : 0.0;
+}

@@ -52,6 +52,24 @@ void ur5e_fk_frames(const double q[UR5E_DOF], double frames[UR5E_DOF + 1][16]);
  * the flange frame (only its translation matters); NULL means the flange. */
 void ur5e_jacobian(const double q[UR5E_DOF], const double tool_in_flange[16], double J[36]);
 
+/* Smallest singular value of a 6x6 Jacobian (row-major), from the smallest
+ * eigenvalue of J^T J by cyclic Jacobi sweeps (no allocation). Invariant
+ * under a rotation of the frame J is expressed in. Mixed units: rows 0..2
+ * are m/rad, rows 3..5 rad/rad; called sigma_min [m/rad] below. */
+double ur5e_sigma_min(const double J[36]);
+
+/* How close to a singularity each program lets a line segment come, one set
+ * of thresholds for all of them (sigma_min of the tool-point Jacobian):
+ *  - the executive's controller treats a state as singular below
+ *    UR5E_SIGMA_SINGULAR_M and holds instead of passing through;
+ *  - the executive rejects a plan whose line segment comes below
+ *    UR5E_SIGMA_LINE_ACCEPT_M anywhere (checked at load);
+ *  - the planner keeps its lines above UR5E_SIGMA_LINE_PLAN_M, a margin over
+ *    the executive's acceptance so that a plan is never refused for it. */
+#define UR5E_SIGMA_SINGULAR_M    0.01
+#define UR5E_SIGMA_LINE_ACCEPT_M 0.02
+#define UR5E_SIGMA_LINE_PLAN_M   0.03
+
 /* Analytic inverse kinematics for the flange pose. Writes every distinct
  * solution with each joint in (-pi, pi] to sols and returns their count
  * (0 when unreachable, at most 8).
