@@ -9,6 +9,7 @@
 #include "plan_output.hpp"
 #include "stage_world.hpp"
 #include "task.hpp"
+#include "task_detail.hpp"
 
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
@@ -76,6 +77,39 @@ private:
 };
 
 }  // namespace
+
+// A start or goal that no grasp of its piece can reach with the arm (an IK
+// solution within the joint limits, collisions ignored) is bad input, not an
+// infeasible task: name the key. Returns "" when every pose has one.
+static std::string reach_error(const scene::Scene &sc, const plan::TaskOptions &topt, const plan::Arm &arm,
+                               const plan::Q &home)
+{
+    std::vector<plan::Q> sols;
+    for (const scene::PieceSpec &p : sc.pieces) {
+        const std::vector<plan::Grasp> G = plan::task_detail::piece_grasps(p.piece, sc.cube, sc.gripper, topt);
+        for (int which = 0; which < 2; ++which) {
+            const Eigen::Isometry3d &P = which == 0 ? p.start : p.goal;
+            bool reached = false;
+            double nearest_m = 1e9;
+            for (const plan::Grasp &g : G) {
+                const Eigen::Isometry3d T = P * g.T_piece_tcp;
+                nearest_m = std::min(nearest_m, arm.to_base(T).translation().norm());
+                sols.clear();
+                arm.ik_all(T, home, sols);
+                if (!sols.empty()) { reached = true; break; }
+            }
+            if (!reached) {
+                char why[200];
+                std::snprintf(why, sizeof why,
+                              ": out of reach: none of the %zu grasps of piece %c has an inverse-kinematics solution "
+                              "within the joint limits (nearest grasp centre %.3f m from the robot base)",
+                              G.size(), p.piece, nearest_m);
+                return (which == 0 ? p.start_where : p.goal_where) + why;
+            }
+        }
+    }
+    return "";
+}
 
 int main(int argc, char **argv) {
     std::string scene_path, out_path, algorithm = "paper";
@@ -156,6 +190,15 @@ int main(int argc, char **argv) {
 
     plan::TaskOptions topt;
     topt.seed = seed;
+    {
+        plan::Q home_q;
+        for (int j = 0; j < UR5E_DOF; ++j) home_q[j] = sc.home[j];
+        const std::string bad = reach_error(sc, topt, plan::Arm(sc.robot_base, sc.gripper), home_q);
+        if (!bad.empty()) {
+            std::fprintf(stderr, "planner: %s\n", bad.c_str());
+            return kExitBadInput;
+        }
+    }
     plan::AssemblyTask task;
     try {
         task = plan::build_task(sc, topt);

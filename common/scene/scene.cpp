@@ -73,15 +73,21 @@ struct Ctx {
     std::string file;
 };
 
-[[noreturn]] void fail(const Ctx &ctx, const YAML::Mark &mark, const std::string &path,
-                       const std::string &why)
+// "FILE:LINE:COL: KEY.PATH", the prefix of every message.
+std::string where(const Ctx &ctx, const YAML::Mark &mark, const std::string &path)
 {
     // yaml-cpp marks are 0-based; messages are 1-based like compilers print them.
     int line = mark.is_null() ? 1 : mark.line + 1;
     int col = mark.is_null() ? 1 : mark.column + 1;
     std::ostringstream os;
-    os << ctx.file << ":" << line << ":" << col << ": " << path << ": " << why;
-    throw SceneError(os.str());
+    os << ctx.file << ":" << line << ":" << col << ": " << path;
+    return os.str();
+}
+
+[[noreturn]] void fail(const Ctx &ctx, const YAML::Mark &mark, const std::string &path,
+                       const std::string &why)
+{
+    throw SceneError(where(ctx, mark, path) + ": " + why);
 }
 
 std::string join(const std::string &path, const std::string &key)
@@ -750,6 +756,8 @@ Scene parse(const Ctx &ctx, const YAML::Node &root)
                              index("pieces", j) + ")");
             p.start = get_pose(ctx, m.get("start"), m.path("start"));
             p.goal = get_pose(ctx, m.get("goal"), m.path("goal"));
+            p.start_where = where(ctx, m.get("start").Mark(), m.path("start"));
+            p.goal_where = where(ctx, m.get("goal").Mark(), m.path("goal"));
             s.pieces.push_back(p);
             nodes.push_back(PieceNodes{ps[i], m.get("piece"), m.get("start"), m.get("goal")});
         }

@@ -31,6 +31,9 @@ struct PieceSpec {
     char piece;                  // one of V L T Z A B P
     Eigen::Isometry3d start;     // piece frame in the world at the start
     Eigen::Isometry3d goal;      // piece frame in the world at the goal
+    // Where each pose was given, for later messages (e.g. the planner's
+    // reach check): "FILE:LINE:COL: pieces[i].start" / "...goal".
+    std::string start_where, goal_where;
 };
 
 struct Scene {

@@ -6,10 +6,8 @@
 #                  script, not copied from the planner) and the key path;
 #   infeasible  -> exit 3 within the time limit, naming the piece and stage;
 #   either way no plan file is left behind.
-# Known failing (not run by default, PLANNER_INPUT_KNOWN_FAILING=1 runs it):
-#   out_of_reach.yaml: a goal 1.4 m from the base is reported as infeasible
-#   (exit 3, "piece L, stage 0: ... no usable grasp") instead of a bad scene
-#   (exit 2 naming pieces[0].goal and "out of reach").
+#   out_of_reach.yaml: a goal 1.4 m from the base is a bad scene (exit 2
+#   naming pieces[0].goal and "out of reach"), not an infeasible task.
 set -u
 cd "$(dirname "${BASH_SOURCE[0]}")/../.." || exit 1
 B=${BUILD:-build}
@@ -48,11 +46,7 @@ bad unsupported_goal "pieces[0].goal" "rests on nothing|support" "goal:" "{"
 bad unstable_start "pieces[0].start" "not stable" "start:" "{"
 bad unknown_piece "pieces[0].piece" "unknown piece 'X'" "piece: X" "X"
 bad unknown_key "pieces[0].colour" "unknown key" "colour:" "c"
-if [ "${PLANNER_INPUT_KNOWN_FAILING:-0}" = 1 ]; then
-  bad out_of_reach "pieces[0].goal" "reach" "goal:" "{"
-else
-  echo "# known failing, not run (PLANNER_INPUT_KNOWN_FAILING=1): out_of_reach.yaml gives exit 3 'no usable grasp' instead of exit 2 naming pieces[0].goal"
-fi
+bad out_of_reach "pieces[0].goal" "out of reach" "goal:" "{"
 
 # Infeasible: exit 3, piece and stage named, within the time limit.
 limit=5

@@ -8,10 +8,9 @@ $(HIL_PLANGEN): $(call objs,tests/hil/make_one_piece_plan.cpp) $(LIB_WPFW) $(LIB
 	$(CXX) $(LDSAN) -o $@ $^ $(call pc_libs,yaml-cpp) -lm
 
 TESTS += tests/hil/test_hil_one_piece.sh
-# tests/hil/test_hil_planner.sh (planner plan of the one-piece scene replayed
-# over vcan) passed with a planner built between 8ef1efb and afe00d0 but fails with afe00d0's plan
-# (L ends 9.7 mm off, pads/finger contacts): run by hand, not in TESTS, until
-# the planner's grasps and the sim's fingers agree (issue 4 note).
+# The planner's plan of formation 3 replayed over vcan (test_hil_planner.sh
+# SCENE does any scene by hand, e.g. tests/hil/one_piece.yaml).
+TESTS += tests/hil/test_hil_formation3.sh
 TEST_DEPS += $(HIL_PLANGEN) $(BIN)/sim $(BIN)/executive $(BIN)/planner $(PLAN_CHECK) vm-assets
 
 # make validate: all five formations planned, checked and replayed (long).

@@ -5,8 +5,9 @@
 #     the executive's own validation (build/bin/executive --check);
 #   - determinism: the same seed twice gives a byte-identical plan, two
 #     different seeds give different plans;
-#   - bad input exits 2 with the scene error; an infeasible scene (a goal out
-#     of reach) exits 3 naming the piece and the stage, within the time limit;
+#   - bad input exits 2 with the scene error, a goal out of the arm's reach
+#     among it (exit 2 naming pieces[0].goal; infeasible scenes, exit 3, are
+#     tests/faults/test_planner_input.sh's caged scene);
 #   - the baseline (--algorithm baseline) plans one formation, checked alike.
 # Runs two planners at a time. Usage: run_formations.sh [SEEDS] (default 20).
 # With a planner built with ASan (SAN=1), where a plan costs 10-50x as much
@@ -115,7 +116,7 @@ fi
 rc=$?
 if [ $rc -eq 2 ] && grep -q -- "--seed" "$tmp/arg.log"; then ok "bad option value: exit 2 naming --seed"; else nok "bad option value: exit $rc"; fi
 
-# Infeasible: formation1 with its first piece's goal moved out of the arm's
+# Bad input: formation1 with its first piece's goal moved out of the arm's
 # reach (1.4 m from the base, still on a table made large enough to hold it).
 python3 - "${scenes[0]}" "$tmp/far.yaml" <<'PY'
 import re, sys
@@ -134,11 +135,11 @@ t0=$(date +%s.%N)
 rc=$?
 secs=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN{printf "%.1f", b-a}')
 msg=$(tail -1 "$tmp/far.log")
-if [ $rc -eq 3 ] && echo "$msg" | grep -q "piece [VLTZABP]" && echo "$msg" | grep -q "stage" && \
-   awk -v s="$secs" 'BEGIN{exit !(s <= 12)}' && [ ! -e "$tmp/far.wpf" ]; then
-  ok "infeasible goal: exit 3 in ${secs} s: $msg"
+if [ $rc -eq 2 ] && echo "$msg" | grep -q "far.yaml:[0-9]*:[0-9]*: pieces\[0\].goal: out of reach" && \
+   [ ! -e "$tmp/far.wpf" ]; then
+  ok "goal out of reach: exit 2 in ${secs} s: $msg"
 else
-  nok "infeasible goal: exit $rc after ${secs} s: $msg"
+  nok "goal out of reach: exit 2 naming pieces[0].goal: exit $rc after ${secs} s: $msg"
 fi
 
 exit $fail
