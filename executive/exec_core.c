@@ -87,13 +87,13 @@ static int validate_line(exec_core_t *c, const wpf_segment_t *seg, const double 
             return -1;
         }
         double sig = jctrl_sigma_min(&c->jc, q);
-        if (sig < 2.0 * EXEC_JC_SIGMA_SINGULAR) {
+        if (sig < EXEC_LINE_SIGMA_ACCEPT) {
             err->line = seg->line;
             err->col = 1;
             snprintf(err->msg, sizeof err->msg,
                      "singular target: line segment passes near a singularity at s = %.3f (sigma_min %.3g, "
                      "expected at least %g)",
-                     s, sig, 2.0 * EXEC_JC_SIGMA_SINGULAR);
+                     s, sig, EXEC_LINE_SIGMA_ACCEPT);
             return -1;
         }
         memcpy(q_prev, q, sizeof q_prev);

@@ -37,7 +37,8 @@
 #define EXEC_JC_GAIN_ROT_1_S     20.0    /* orientation error feedback [1/s] */
 #define EXEC_JC_SIGMA_DAMP       0.04    /* sigma_min [m/rad] below which damping starts */
 #define EXEC_JC_LAMBDA_MAX       0.04    /* largest damping [m/rad] */
-#define EXEC_JC_SIGMA_SINGULAR   0.01    /* sigma_min [m/rad] below which a target is singular */
+#define EXEC_JC_SIGMA_SINGULAR   UR5E_SIGMA_SINGULAR_M    /* sigma_min [m/rad] below which a target is singular (common/kin) */
+#define EXEC_LINE_SIGMA_ACCEPT   UR5E_SIGMA_LINE_ACCEPT_M /* a plan line below this sigma_min anywhere is refused at load [m/rad] */
 /* Load-time check of a line segment: samples along the line (IK). */
 #define EXEC_LINE_CHECK_SAMPLES  64
 #define EXEC_LINE_CHECK_MAX_STEP_RAD 0.2 /* largest joint change between samples [rad] */
