@@ -643,7 +643,7 @@ bool AssemblyPlanner::move_part(int s, StagePlan &sp, const ob::PlannerTerminati
             if (parked.empty()) break;
             w.swap(parked);  // directions that only ran out of budget get another turn
         }
-        const int ai = rng_.uniformInt(0, (int)w.size() - 1);
+        const int ai = MotionKit::pick_direction(w, rng_);
         const Eigen::Vector3d a = w[ai];
         ++kit_.stats().place_attempts;
         Q q_pre;

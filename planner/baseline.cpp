@@ -225,7 +225,7 @@ bool BaselinePlanner::solve(const Q &home, const ob::PlannerTerminationCondition
         std::vector<Eigen::Vector3d> w = kit_.directions(s, sp.fg);
         bool placed = false;
         while (!w.empty() && !ptc) {
-            const int ai = rng_.uniformInt(0, (int)w.size() - 1);
+            const int ai = MotionKit::pick_direction(w, rng_);
             const Eigen::Vector3d a = w[ai];
             w.erase(w.begin() + ai);
             Q q_pre;

@@ -215,6 +215,12 @@ std::vector<Eigen::Vector3d> MotionKit::directions(int s, int fg) const {
     return w;
 }
 
+int MotionKit::pick_direction(const std::vector<Eigen::Vector3d> &w, ompl::RNG &rng) {
+    for (size_t i = 0; i < w.size(); ++i)
+        if (w[i].z() < -0.5) return (int)i;
+    return rng.uniformInt(0, (int)w.size() - 1);
+}
+
 const std::vector<char> &MotionKit::usable(int s) {
     if (!usable_[s].empty() || stages_[s]->feasible.empty()) return usable_[s];
     const uint64_t c0 = stats_.node_checks + stats_.edge_checks;

@@ -111,6 +111,12 @@ public:
     // The place directions usable with grasp fg (Stage::place_directions
     // filtered by StageGrasp::place_dir_mask).
     std::vector<Eigen::Vector3d> directions(int s, int fg) const;
+    // Index into w of the next direction to try. Top-down (a = -z) first
+    // when it is in w, else one at random (the paper's choice). Why: in the
+    // sim a piece sits ~1 mm off in the hand after a fast carry; sliding in
+    // sideways then pushes a neighbour it passes along (formation 1: L
+    // pushed 59 mm by V), lowering it only grazes the neighbour's edge.
+    static int pick_direction(const std::vector<Eigen::Vector3d> &w, ompl::RNG &rng);
 
     // Reachability prefilter (analytic IK and the fixed straight lines, no
     // search): the grasp has a configuration at its pick with a free line
