@@ -10,14 +10,15 @@ set -u
 cd "$(dirname "${BASH_SOURCE[0]}")/../.." || exit 1
 scene=${1:-tests/hil/one_piece.yaml}
 name=$(basename "${scene%.*}")
-out=build/tests/hil/planner_$name
+build=${BUILD:-build}   # the Makefile exports BUILD (build-san under SAN=1)
+out=$build/tests/hil/planner_$name
 rm -rf "$out" && mkdir -p "$out"
 fail=0
-if ! build/bin/planner "$scene" -o "$out/plan.wpf" --seed 1 2>"$out/planner.log"; then
+if ! "$build/bin/planner" "$scene" -o "$out/plan.wpf" --seed 1 2>"$out/planner.log"; then
   echo "not ok - planner plans $scene: $(tail -n 1 "$out/planner.log")"; exit 1
 fi
 echo "ok - planner plans $scene"
-if r=$(build/bin/plan_check --quiet "$scene" "$out/plan.wpf" 2>&1); then echo "ok - independent checker accepts the plan"
+if r=$("$build/bin/plan_check" --quiet "$scene" "$out/plan.wpf" 2>&1); then echo "ok - independent checker accepts the plan"
 else echo "not ok - independent checker accepts the plan: ${r#not ok - }"; exit 1; fi
 VM_TIMEOUT=${HIL_TIMEOUT:-1200} SCENE="$scene" PLAN="$out/plan.wpf" HIL_OUT="$out/hil" HIL_LCM_LOG=0 \
   bash tools/vm/hil.sh >"$out/hil.log" 2>&1

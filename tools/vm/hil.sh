@@ -44,8 +44,9 @@ if [ "${1:-}" != --inside ]; then
   [ -f "$SCENE" ] || die "SCENE=$SCENE: no such file"
   [ -f "$PLAN" ] || die "PLAN=$PLAN: no such file"
   case "${HIL_MODE:=lockstep}" in lockstep|realtime) ;; *) die "HIL_MODE=$HIL_MODE: expected lockstep or realtime" ;; esac
-  if [ -z "${HIL_SIM_CMD:-}" ]; then [ -x build/bin/sim ] || die "build/bin/sim not built (make)"; fi
-  if [ -z "${HIL_EXEC_CMD:-}" ]; then [ -x build/bin/executive ] || die "build/bin/executive not built (make)"; fi
+  bin=${BUILD:-build}/bin   # the Makefile exports BUILD (build-san under SAN=1)
+  if [ -z "${HIL_SIM_CMD:-}" ]; then [ -x "$bin/sim" ] || die "$bin/sim not built (make)"; fi
+  if [ -z "${HIL_EXEC_CMD:-}" ]; then [ -x "$bin/executive" ] || die "$bin/executive not built (make)"; fi
   # Paths must be valid inside the VM too: the repo is shared at its own path.
   abs() { (cd "$(dirname "$1")" && echo "$(pwd -P)/$(basename "$1")"); }
   SCENE=$(abs "$SCENE"); PLAN=$(abs "$PLAN")
@@ -54,9 +55,9 @@ if [ "${1:-}" != --inside ]; then
   mkdir -p "$out" || die "cannot create $out"
   out=$(cd "$out" && pwd -P)
   rm -f "$out/status" "$out/report.json"
-  export SCENE PLAN HIL_MODE HIL_OUT="$out"
+  export SCENE PLAN HIL_MODE HIL_OUT="$out" BUILD=${BUILD:-build}
   export VM_TIMEOUT=${VM_TIMEOUT:-900} VM_MEM=${VM_MEM:-1024}
-  VM_PASS_ENV="${VM_PASS_ENV:-} SCENE PLAN" exec "$here/run.sh" -- bash "$here/hil.sh" --inside
+  VM_PASS_ENV="${VM_PASS_ENV:-} SCENE PLAN BUILD" exec "$here/run.sh" -- bash "$here/hil.sh" --inside
 fi
 
 # ---- inside the harness: vcan0 is up, LCM has its local route ---------------
@@ -64,16 +65,17 @@ cd "$repo" || die "cannot cd to $repo"
 iface=${VCAN_IFACE:?VCAN_IFACE not set: run through tools/vm/run.sh}
 out=${HIL_OUT:?}
 mode=${HIL_MODE:-lockstep}
+bin=${BUILD:-build}/bin
 if [ "$mode" = lockstep ]; then lock=(--lockstep); prio=off; else lock=(); prio=try; fi
 rate=(); [ -n "${HIL_RATE:-}" ] && rate=(--rate "$HIL_RATE")
 # shellcheck disable=SC2206
 if [ -n "${HIL_SIM_CMD:-}" ]; then sim_cmd=($HIL_SIM_CMD); else
-  sim_cmd=(build/bin/sim --can "$iface" --scene "$SCENE" --report "$out/report.json" "${lock[@]}" "${rate[@]}" ${HIL_SIM_ARGS:-})
+  sim_cmd=("$bin/sim" --can "$iface" --scene "$SCENE" --report "$out/report.json" "${lock[@]}" "${rate[@]}" ${HIL_SIM_ARGS:-})
   # recording (tools/viz): the sim publishes on LCM only when given a URL
   [ "${HIL_LCM_LOG:-1}" = 1 ] && sim_cmd+=(--lcm "${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0}"); fi
 # shellcheck disable=SC2206
 if [ -n "${HIL_EXEC_CMD:-}" ]; then exec_cmd=($HIL_EXEC_CMD); else
-  exec_cmd=(build/bin/executive --can "$iface" "$PLAN" "${lock[@]}" "${rate[@]}" --realtime-priority "$prio" ${HIL_EXEC_ARGS:-}); fi
+  exec_cmd=("$bin/executive" --can "$iface" "$PLAN" "${lock[@]}" "${rate[@]}" --realtime-priority "$prio" ${HIL_EXEC_ARGS:-}); fi
 
 echo "hil: mode=$mode iface=$iface ($VM_RUN_MODE) out=$out"
 echo "hil: sim: ${sim_cmd[*]}"
