@@ -538,12 +538,14 @@ void World::apply_controls()
     // the squeeze force; the centring bias moves force from one finger to the
     // other so the pair cannot walk sideways to a stop under a sideways load.
     const double target = 0.5 * (width0_m_ - grip_width_cmd_m_);  // slider position of each finger
+    // Its rate by difference over the step: dJointGetSliderPositionRate takes
+    // only the bodies' linear velocities, so a turning wrist (2.8 rad/s)
+    // adds omega x r of each finger, which cancelled the bias (measured: the
+    // pair walked 1.2 mm with a V in the hand, formation 1).
     const double e = grip_.centre_offset_m;
-    double ed = 0;
-    {
-        const double r0 = dJointGetSliderPositionRate(slider_[0]), r1 = dJointGetSliderPositionRate(slider_[1]);
-        ed = 0.5 * (r0 - r1);
-    }
+    const double ed = centre_offset_prev_valid_ ? (e - centre_offset_prev_m_) / params_.step_s : 0.0;
+    centre_offset_prev_m_ = e;
+    centre_offset_prev_valid_ = true;
     // Only a squeeze (commanded narrower than the opening) is centred: an
     // open hand holds each finger on its own position loop at full force.
     const bool squeezing = grip_width_cmd_m_ < grip_.width_m - 1e-4;

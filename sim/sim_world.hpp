@@ -257,6 +257,8 @@ private:
     std::array<dJointID, 2> pad_hinge_{};
     std::array<dJointFeedback, 2> slider_fb_{};
     double width0_m_ = 0;            // opening at build (slider position 0) [m]
+    double centre_offset_prev_m_ = 0;     // grip centre offset at the previous step [m]
+    bool centre_offset_prev_valid_ = false;  // false until one step has set it
     Eigen::Isometry3d T_flange_tcp_ = Eigen::Isometry3d::Identity();
     double grip_width_cmd_m_ = 0, grip_rot_cmd_rad_ = 0, grip_rot_rate_cmd_ = 0, grip_force_cmd_n_ = 0;
 

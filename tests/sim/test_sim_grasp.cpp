@@ -196,9 +196,77 @@ static void pad_rotation_case()
     tap_end();
 }
 
+
+// The wrist turns fast with a piece held by one cell: joints 4 and 6 swing
+// 1.2 rad out and back at up to 2.8 rad/s. The grip centre must stay put
+// (the centring bias needs the true rate of the centre offset: the sliders'
+// own rate reading ignores the wrist's turn and once cancelled the bias, so
+// that the pair walked 1.2 mm along the closing axis in formation 1).
+static void wrist_turn_case()
+{
+    tap_begin("a piece held by one cell stays in the grip while the wrist turns at 2.8 rad/s");
+    const Eigen::Vector3d start(-0.18, -0.45, 0.015);
+    const Eigen::Vector3d grasp = start + Eigen::Vector3d(0.03, 0, 0);
+    const double approach = 0.08;
+    scene::Scene sc = scene_with_home('L', start, grasp + Eigen::Vector3d(0, 0, approach));
+    sim::WorldParams wp;
+    sim::World w(sc, wp, 0.06);
+    Driver d(w);
+    SlipCtx slip;
+    d.on_tick = slip_hook;
+    d.ctx = &slip;
+    d.hold(0.3);
+    const Eigen::Vector3d grasp_meas = w.piece_pose(0) * Eigen::Vector3d(0.03, 0, 0);
+    d.line(grasp_pose(grasp_meas + Eigen::Vector3d(0, 0, approach)), grasp_meas, 1.6);
+    d.hold(0.1);
+    w.set_gripper_setpoint(0.0, 0.0, 0.0, 0.0);
+    d.hold(0.8);
+    const Eigen::Vector3d up = grasp_meas + Eigen::Vector3d(0, 0, 0.15);
+    d.line(grasp_pose(grasp_meas), up, 1.5);
+    d.hold(0.2);
+    CHECK(w.gripper().held_piece == 0, "piece not held after the lift");
+    slip.T_tcp_piece0 = w.tcp_pose().inverse() * w.piece_pose(0);
+    slip.T_pad_piece0 = w.pad_pose(0).inverse() * w.piece_pose(0);
+    slip.max_tcp_pos_m = slip.max_pos_m = 0;
+    slip.active = true;
+    // Trapezoid in each direction: 2.8 rad/s, 8 rad/s^2, 1.2 rad (joints 4 and 6 together).
+    const double vmax = 2.8, acc = 8.0, D = 1.2, ta = vmax / acc, T = D / vmax + ta;
+    double q0[UR5E_DOF];
+    for (int i = 0; i < UR5E_DOF; i++) q0[i] = d.q_cmd[i];
+    double max_centre_m = 0;
+    for (int dir = 0; dir < 2; dir++) {
+        const int n = (int)std::ceil(T / TICK_S);
+        for (int k = 1; k <= n; k++) {
+            const double t = k * TICK_S;
+            double s, v;
+            if (t < ta) { s = 0.5 * acc * t * t; v = acc * t; }
+            else if (t < T - ta) { s = 0.5 * acc * ta * ta + vmax * (t - ta); v = vmax; }
+            else if (t < T) { const double r = T - t; s = D - 0.5 * acc * r * r; v = acc * r; }
+            else { s = D; v = 0; }
+            const double sign = dir == 0 ? 1.0 : -1.0, base = dir == 0 ? 0.0 : D;
+            double q[UR5E_DOF], qd[UR5E_DOF] = {0};
+            for (int i = 0; i < UR5E_DOF; i++) q[i] = q0[i];
+            q[3] += base + sign * s;
+            q[5] += base + sign * s;
+            qd[3] = qd[5] = sign * v;
+            d.tick(q, qd);
+            max_centre_m = std::max(max_centre_m, std::fabs(w.gripper().centre_offset_m));
+        }
+    }
+    d.hold(0.3);
+    CHECK(w.gripper().held_piece == 0, "piece dropped while the wrist turned");
+    CHECK(max_centre_m < 0.2e-3, "grip centre walked %.3g m along the closing axis", max_centre_m);
+    CHECK(slip.max_tcp_pos_m < 0.3e-3, "piece moved %.3g m relative to the TCP", slip.max_tcp_pos_m);
+    printf("# wrist turn (J4+J6 1.2 rad out and back, 2.8 rad/s): grip centre max %.3g mm, piece vs TCP max %.3g mm "
+           "/ %.3g deg, vs pad %.3g mm\n",
+           max_centre_m * 1e3, slip.max_tcp_pos_m * 1e3, slip.max_tcp_rot_rad * 180 / M_PI, slip.max_pos_m * 1e3);
+    tap_end();
+}
+
 int main()
 {
     lift_and_carry_case();
     pad_rotation_case();
+    wrist_turn_case();
     return tap_done();
 }
