@@ -11,7 +11,7 @@
 #   - the baseline (--algorithm baseline) plans one formation, checked alike.
 # Runs two planners at a time. Usage: run_formations.sh [SEEDS] (default 20).
 # With a planner built with ASan (SAN=1), where a plan costs 10-50x as much
-# (measured: formation5 up to 21 s on a loaded machine), 5 seeds per formation
+# (measured: formation5 up to 24 s on a loaded machine), 5 seeds per formation
 # and a 90 s time limit (a bound, not a speed target), said in the output.
 # Env: BIN (default $BUILD/bin, BUILD default build), PLANNER_TIME_LIMIT
 # (default 20 s per plan, 90 s under ASan).
