@@ -7,7 +7,7 @@
 set -u
 cd "$(dirname "${BASH_SOURCE[0]}")/../.." || exit 1
 B=${BUILD:-build}
-py=$B/venv/bin/python
+py=build/venv/bin/python   # the venv is always build/venv (tools/venv.sh), also under SAN=1
 [ -x "$py" ] || py=python3
 tmp=$(mktemp -d /tmp/demo_tools.XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
