@@ -205,61 +205,54 @@ def machine_info():
 
 
 # ------------------------------------------------------------------ planner
-SUMMARY_RE = re.compile(
-    r"planner: planned (?P<scene>\S+) with (?P<algo>\S+) in (?P<time>[\d.]+) s \(task (?P<task>[\d.]+) s\): "
-    r"(?P<stages>\d+) stages, (?P<regrasps>\d+) re-grasps, (?P<segments>\d+) segments; "
-    r"tree (?P<tree_created>\d+) nodes created \((?P<tree_main>\d+) in the main tree\), "
-    r"forest roots (?P<roots_created>\d+) created / (?P<roots_reconnected>\d+) reconnected \((?P<roots_left>\d+) left\), "
-    r"nodes dropped (?P<dropped>\d+); collision checks (?P<node_checks>\d+) node \+ (?P<edge_checks>\d+) edge "
-    r"\((?P<edges>\d+) edges\)(?:, of which shortcutting (?P<shortcut_edge_checks>\d+) edge and prefilter (?P<prefilter_checks>\d+))?[,;] "
-    r"narrow phase (?P<narrow>\d+), nn queries (?P<nn>\d+); "
-    r"grasp attempts (?P<grasp_attempts>\d+), place attempts (?P<place_attempts>\d+); "
-    r"joint path (?P<len_before>[\d.]+) -> (?P<len_after>[\d.]+) rad")
-HEADER_RE = re.compile(r"planner: \S+: (\d+) pieces, (\d+) stages \((\d+) re-grasps\)")
+# The planner's --stats-json (planner/main.cpp) carries every counter of its
+# summary line and the wall time per category (planner/profile.hpp); stderr is
+# read only for what a run that wrote no JSON (crash, kill) leaves there.
 STAGE_RE = re.compile(r"planner: stage (\d+)/(\d+) piece (\S) pose .*: tree (\d+), forest roots (\d+), checks (\d+), "
                       r"([\d.]+) s")
-SHARE_RE = re.compile(r"time share: (.*)")   # future: "time share: collision 0.61, ik 0.10, nn 0.05, rest 0.24"
+HEADER_RE = re.compile(r"planner: \S+: (\d+) pieces, (\d+) stages \((\d+) re-grasps\)")
+STATS_COUNTERS = ("task_s", "stages", "stages_done", "regrasps", "segments", "tree_created", "tree_main",
+                  "roots_created", "roots_reconnected", "roots_left", "dropped", "node_checks", "edge_checks",
+                  "edges", "shortcut_edge_checks", "shortcut_removed", "prefilter_checks", "broad", "narrow", "nn",
+                  "grasp_attempts", "place_attempts", "len_before", "len_after")
+SHARE_KEYS = ("collision", "ik", "nn", "shortcut", "task", "rest")
 
 
-def parse_planner(res):
+def parse_planner(res, stats=None):
+    """res: run()'s result; stats: the run's --stats-json object (None when the
+    planner wrote none)."""
     r = {"rc": res["rc"], "wall_s": res["wall_s"], "cpu_s": res["cpu_s"], "maxrss_mb": res["maxrss_mb"],
          "load_before": res["load_before"], "load_after": res["load_after"]}
     err = res["err"]
-    m = SUMMARY_RE.search(err)
     h = HEADER_RE.search(err)
     if h:
         r["stages_total"] = int(h.group(2))
         r["regrasps"] = int(h.group(3))
-    stages = STAGE_RE.findall(err)
-    r["stages_done"] = len(stages)
-    if stages:
-        r["last_stage_checks"] = int(stages[-1][5])
-    if m:
-        g = m.groupdict()
-        for k, v in g.items():
-            if k in ("scene", "algo"):
-                continue
-            if v is None:   # an optional group the summary line does not have
-                continue
-            r[k] = float(v) if "." in v else int(v)
-        r["time_s"] = r.pop("time")
-    sm = SHARE_RE.search(err)
-    if sm:
-        shares = {}
-        for part in sm.group(1).split(","):
-            kv = part.strip().split()
-            if len(kv) == 2:
-                try:
-                    shares[kv[0]] = float(kv[1])
-                except ValueError:
-                    pass
-        r["time_share"] = shares
-    r["solved"] = res["rc"] == 0 and m is not None
+    r["stages_done"] = len(STAGE_RE.findall(err))
+    if stats:
+        r["stages_total"] = stats["stages"]
+        r["time_s"] = stats["time_s"]
+        for k in STATS_COUNTERS:
+            if k in stats:
+                r[k] = stats[k]
+        if stats.get("time_share"):
+            r["time_share"] = dict(stats["time_share"])
+            acc = stats.get("accounted_s") or 0.0
+            # Collision checking as a whole: its own category plus the checks
+            # inside shortcutting (timed a second time by the planner).
+            r["time_share"]["collision_all"] = ((stats["time_by_category_s"]["collision"] +
+                                                 stats.get("collision_in_shortcut_s", 0.0)) / acc if acc else 0.0)
+            r["time_by_category_s"] = stats["time_by_category_s"]
+            for k, v in r["time_share"].items():
+                r["share_" + k] = v
+            r["accounted_s"] = acc
+    r["solved"] = res["rc"] == 0 and bool(stats) and stats.get("status") == "planned"
     if res["rc"] == 0:
         r["status"] = "Exact solution"
     elif res["rc"] == 3:
         # "no plan within T s: ...: time limit reached ..." is a timeout; any other reason an abort.
-        r["status"] = "Timeout" if "time limit reached" in err else "Abort"
+        why = (stats or {}).get("failure") or err
+        r["status"] = "Timeout" if "time limit reached" in why else "Abort"
     elif res["rc"] == 124:
         r["status"] = "Timeout"
     elif res["rc"] < 0 or res["rc"] >= 128:
@@ -275,6 +268,14 @@ def parse_planner(res):
         r["failure"] = "killed by signal %d; last stderr: %s" % (-res["rc"] if res["rc"] < 0 else res["rc"] - 128,
                                                                   r["failure"])
     return r
+
+
+def load_stats(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
 
 
 def snapshot_programs(cfg):
@@ -318,12 +319,14 @@ def bench_planner(cfg):
         for seed in cfg.seeds:
             for algo in ("paper", "baseline"):
                 out = os.path.join(plans_dir, "%s-%s-%d.wpf" % (form, algo, seed))
-                if os.path.exists(out):
-                    os.unlink(out)
+                sj = os.path.join(plans_dir, "%s-%s-%d.json" % (form, algo, seed))
+                for f in (out, sj):
+                    if os.path.exists(f):
+                        os.unlink(f)
                 cmd = [planner, scene, "-o", out, "--seed", str(seed), "--time-limit", str(cfg.time_limit),
-                       "--algorithm", algo]
+                       "--algorithm", algo, "--stats-json", sj]
                 res = run(cmd, timeout=cfg.time_limit * 2 + 30)
-                r = parse_planner(res)
+                r = parse_planner(res, load_stats(sj))
                 r.update({"formation": form, "seed": seed, "algorithm": algo, "plan": out if r["solved"] else None,
                           "cmd": " ".join(shlex.quote(os.path.relpath(c, REPO) if c.startswith(REPO) else c)
                                           for c in cmd)})
@@ -365,7 +368,11 @@ def planner_summary(data):
                 "tree": med("tree_created"), "roots_created": med("roots_created"),
                 "roots_reconnected": med("roots_reconnected"), "regrasps": med("regrasps", rs),
                 "len_before": med("len_before"), "len_after": med("len_after"),
-                "time_share": next((r["time_share"] for r in ok if r.get("time_share")), None),
+                # Median share per category over the solved runs (each run's
+                # shares add up to 1; the medians need not).
+                "time_share": ({k: statistics.median(r["time_share"][k] for r in ok if r.get("time_share"))
+                                for k in SHARE_KEYS + ("collision_all",)}
+                               if any(r.get("time_share") for r in ok) else None),
                 "failures": sorted({r["failure"] for r in rs if not r["solved"] and r["failure"]})[:3],
                 "load": statistics.mean(r["load_before"][0] for r in rs),
             })
@@ -391,6 +398,12 @@ OMPL_PROPS = [  # (log property "name TYPE", run key, converter)
     ("stages done INTEGER", "stages_done", int),
     ("solution length REAL", "len_before", float),
     ("simplified solution length REAL", "len_after", float),
+    ("time share collision REAL", "share_collision", float),
+    ("time share ik REAL", "share_ik", float),
+    ("time share nn REAL", "share_nn", float),
+    ("time share shortcut REAL", "share_shortcut", float),
+    ("time share task REAL", "share_task", float),
+    ("time share rest REAL", "share_rest", float),
 ]
 
 
@@ -948,8 +961,8 @@ def report_md(cfg, sections, before_map, before_dates):
                                   r["load"]] for r in rows]))
         md += ["Timeout = the planner gave up at the time limit; abort = it stopped earlier with a reason (e.g. "
                "no grasp could be reached); crash = killed by a signal. "
-               "Counter columns are medians over the solved runs (the planner prints its counters only when it "
-               "finds a plan); re-grasps come from the task layer and are counted for every run.", ""]
+               "Counter columns are medians over the solved runs (read from the planner's `--stats-json`); "
+               "re-grasps come from the task layer and are counted for every run.", ""]
         fails = [(r["formation"], r["algorithm"], f) for r in rows for f in r["failures"]]
         if fails:
             md += ["Failures (up to three distinct messages per row):", ""]
@@ -957,12 +970,22 @@ def report_md(cfg, sections, before_map, before_dates):
             md.append("")
         shares = [r for r in rows if r["time_share"]]
         if shares:
-            md += ["Time shares: " + "; ".join("%s %s: %s" % (r["formation"], r["algorithm"], r["time_share"])
-                                               for r in shares), ""]
+            md += ["**Where the time goes** (the planner's `--stats-json`: steady_clock accumulators around the "
+                   "calls, planner/profile.hpp; median share of the run's wall time over the solved runs). "
+                   "The categories partition the run: *collision* = configuration and edge checks (link poses, "
+                   "broad and narrow phase) outside shortcutting; *IK* = analytic IK, DLS line stepping, Jacobian "
+                   "conditioning; *NN* = nearest-neighbour queries and NN structure updates; *shortcut* = path "
+                   "shortcutting including its own collision checks; *task* = the task layer before planning "
+                   "(grasp sets, orientation graph, sequence); *rest* = tree bookkeeping, sampling, steering, "
+                   "output. *collision, all* adds the checks inside shortcutting (timed separately).", ""]
+            md.append(md_table(["formation", "algorithm", "collision", "IK", "NN", "shortcut", "task", "rest",
+                                "collision, all"],
+                               [[r["formation"], r["algorithm"]] +
+                                ["%.1f %%" % (100.0 * r["time_share"][k]) for k in SHARE_KEYS + ("collision_all",)]
+                                for r in shares]))
+            md.append("")
         else:
-            md += ["**Time shares (collision checking / IK / nearest neighbours / rest): not reported by the "
-                   "planner yet** (requested from the planner owners: a `--stats-json FILE` with these timers "
-                   "and the counters above).", ""]
+            md += ["**Time shares: no run reported them** (the planner binary predates `--stats-json`?).", ""]
         md += ["![planner box plot](planner_time_boxplot.png)", ""]
         oc = P.get("ompl_check", {})
         md += ["OMPL benchmark logs (one per formation, both algorithms as two planners; the text format of "

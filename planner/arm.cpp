@@ -3,6 +3,7 @@
 // so it is silenced for them here, before they are included.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "arm.hpp"
+#include "profile.hpp"
 
 #include <Eigen/Eigenvalues>
 
@@ -51,6 +52,7 @@ Eigen::Isometry3d Arm::tcp_world(const Q &q) const {
 }
 
 void Arm::ik_all(const Eigen::Isometry3d &T_world_tcp, const Q &ref, std::vector<Q> &out) const {
+    prof::Scope timed(prof::Kinematics);
     out.clear();
     double T[16];
     rowmajor_from_iso(T_base_world_ * T_world_tcp * T_tcp_flange_, T);
@@ -92,12 +94,14 @@ void Arm::ik_all(const Eigen::Isometry3d &T_world_tcp, const Q &ref, std::vector
 }
 
 bool Arm::ik_nearest(const Eigen::Isometry3d &T_world_tcp, const Q &ref, Q &out) const {
+    prof::Scope timed(prof::Kinematics);
     double T[16];
     rowmajor_from_iso(T_base_world_ * T_world_tcp * T_tcp_flange_, T);
     return ur5e_ik_nearest(T, ref.data(), out.data()) == 0;
 }
 
 void Arm::jacobian(const Q &q, Eigen::Matrix<double, 6, 6> &J) const {
+    prof::Scope timed(prof::Kinematics);
     double Jr[36];
     ur5e_jacobian(q.data(), tcp_in_flange_rm_, Jr);
     for (int r = 0; r < 6; ++r)
@@ -109,6 +113,7 @@ void Arm::jacobian(const Q &q, Eigen::Matrix<double, 6, 6> &J) const {
 }
 
 double Arm::sigma_min(const Q &q) const {
+    prof::Scope timed(prof::Kinematics);
     // One implementation for every program (common/kin); a rotation of the
     // base does not change the singular values, so the base-frame J serves.
     double Jr[36];
@@ -126,6 +131,7 @@ Eigen::Matrix<double, 6, 1> pose_error(const Eigen::Isometry3d &current, const E
 
 bool Arm::dls_solve(const Eigen::Isometry3d &T_world_tcp, Q &q, double damping, int iters,
                     double tol_pos_m, double tol_rot_rad) const {
+    prof::Scope timed(prof::Kinematics);
     Eigen::Matrix<double, 6, 6> J;
     for (int it = 0; it <= iters; ++it) {
         const Eigen::Matrix<double, 6, 1> e = pose_error(tcp_world(q), T_world_tcp);

@@ -1,4 +1,5 @@
 #include "assembly_planner.hpp"
+#include "profile_nn.hpp"
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -76,11 +77,11 @@ AssemblyPlanner::~AssemblyPlanner() { freeMemory(); }
 void AssemblyPlanner::setup() {
     ob::Planner::setup();
     if (!nn_) {
-        nn_ = std::make_shared<ompl::NearestNeighborsGNATNoThreadSafety<Node *>>();
+        nn_ = std::make_shared<prof::TimedGNAT<Node *>>();
         nn_->setDistanceFunction([](const Node *a, const Node *b) { return q_dist(a->q, b->q); });
     }
     if (!fr_nn_) {
-        fr_nn_ = std::make_shared<ompl::NearestNeighborsLinear<Node *>>();
+        fr_nn_ = std::make_shared<prof::TimedLinear<Node *>>();
         fr_nn_->setDistanceFunction([](const Node *a, const Node *b) { return q_dist(a->q, b->q); });
     }
     if (!sampler_) sampler_ = si_->allocStateSampler();
@@ -442,7 +443,7 @@ bool AssemblyPlanner::find_path(Node *target, const Moment &m, std::vector<Node 
 bool AssemblyPlanner::reach_node(Node *t, const Moment &m, const ob::PlannerTerminationCondition &ptc,
                                  long budget) {
     std::vector<Node *> path;
-    auto goal_nn = std::make_shared<ompl::NearestNeighborsGNATNoThreadSafety<Node *>>();
+    auto goal_nn = std::make_shared<prof::TimedGNAT<Node *>>();
     goal_nn->setDistanceFunction([](const Node *a, const Node *b) { return q_dist(a->q, b->q); });
     if (!t->in_main) goal_nn->add(t);
     long connects = 0, reached_n = 0, path_fail = 0;

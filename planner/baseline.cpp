@@ -1,4 +1,5 @@
 #include "baseline.hpp"
+#include "profile_nn.hpp"
 
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -21,24 +22,14 @@ namespace plan {
 
 namespace {
 
-// Counter of nearest-neighbour queries inside RRTConnect (single-threaded).
+// Counter of nearest-neighbour queries inside RRTConnect (single-threaded):
+// the NN structures RRTConnect makes in setup() keep this pointer.
 uint64_t *g_nn_counter = nullptr;
 
 template <typename T>
-class CountingGNAT : public ompl::NearestNeighborsGNATNoThreadSafety<T> {
+class CountingGNAT : public prof::TimedGNAT<T> {
 public:
-    T nearest(const T &data) const override {
-        if (g_nn_counter) ++*g_nn_counter;
-        return ompl::NearestNeighborsGNATNoThreadSafety<T>::nearest(data);
-    }
-    void nearestK(const T &data, std::size_t k, std::vector<T> &nbh) const override {
-        if (g_nn_counter) ++*g_nn_counter;
-        ompl::NearestNeighborsGNATNoThreadSafety<T>::nearestK(data, k, nbh);
-    }
-    void nearestR(const T &data, double radius, std::vector<T> &nbh) const override {
-        if (g_nn_counter) ++*g_nn_counter;
-        ompl::NearestNeighborsGNATNoThreadSafety<T>::nearestR(data, radius, nbh);
-    }
+    CountingGNAT() { this->counter = g_nn_counter; }
 };
 
 Q to_q(const ob::State *s) {
@@ -145,8 +136,9 @@ bool BaselinePlanner::query(const Q &a, const std::vector<Q> &goals, const Momen
     auto rrt = std::make_shared<og::RRTConnect>(si);
     rrt->setRange(kit_.params().range);
     rrt->setProblemDefinition(pdef);
-    rrt->setNearestNeighbors<CountingGNAT>();  // also runs setup()
+    // The trees' NN structures take the counter when they are made (setup()).
     g_nn_counter = &kit_.stats().nn_queries;
+    rrt->setNearestNeighbors<CountingGNAT>();  // also runs setup()
     const ob::PlannerStatus status =
         rrt->solve(ob::plannerOrTerminationCondition(ptc, ob::timedPlannerTerminationCondition(budget_s)));
     g_nn_counter = nullptr;

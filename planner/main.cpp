@@ -1,12 +1,15 @@
 // planner: scene file in, plan file out.
 //   build/bin/planner SCENE -o PLAN [--seed N] [--time-limit S]
-//                     [--algorithm paper|baseline] [--verbose]
+//                     [--algorithm paper|baseline] [--verbose] [--stats-json FILE]
 // Exit 0 planned, 2 bad input (the reason on stderr), 3 no plan within the
 // limit (the piece and stage that failed on stderr). Progress on stderr: one
-// line per stage and a summary.
+// line per stage and a summary. --stats-json FILE: the summary's counters and
+// the wall time per category (profile.hpp) as JSON, written when planning ran
+// (exit 0 or 3), via a temporary file and rename.
 #include "assembly_planner.hpp"
 #include "baseline.hpp"
 #include "plan_output.hpp"
+#include "profile.hpp"
 #include "stage_world.hpp"
 #include "task.hpp"
 #include "task_detail.hpp"
@@ -25,6 +28,8 @@
 #include <cstring>
 #include <string>
 
+#include <unistd.h>
+
 namespace ob = ompl::base;
 
 namespace {
@@ -36,7 +41,7 @@ constexpr int kExitNoPlan = 3;
 void usage(FILE *f) {
     std::fprintf(f,
                  "usage: planner SCENE -o PLAN [--seed N] [--time-limit S] [--algorithm paper|baseline] "
-                 "[--verbose]\n");
+                 "[--verbose] [--stats-json FILE]\n");
 }
 
 bool parse_u64(const char *s, uint64_t &out) {
@@ -75,6 +80,121 @@ private:
     plan::MotionKit &kit_;
     plan::Moment m_;
 };
+
+std::string json_escape(const std::string &in) {
+    std::string o;
+    for (const unsigned char c : in) {
+        if (c == '"' || c == '\\') {
+            o += '\\';
+            o += (char)c;
+        } else if (c < 0x20) {
+            char b[8];
+            std::snprintf(b, sizeof b, "\\u%04x", c);
+            o += b;
+        } else {
+            o += (char)c;
+        }
+    }
+    return o;
+}
+
+// Everything the summary line says, the stage count and the time per
+// category, as one JSON object (bench/bench.py reads it).
+struct RunFacts {
+    std::string scene, algorithm, status, failure;
+    uint64_t seed = 0;
+    double time_s = 0.0, task_s = 0.0;
+    int stages = 0, stages_done = 0, regrasps = 0;
+    size_t segments = 0, tree_main = 0, roots_left = 0;
+};
+
+bool write_stats_json(const std::string &path, const RunFacts &f, const plan::MotionStats &st) {
+    namespace pf = plan::prof;
+    pf::flush();
+    const pf::Profile &p = pf::profile();
+    const auto &cs = plan::collision_stats();
+    double total = 0.0;
+    for (int c = 0; c < pf::kCats; ++c) total += p.s[c];
+    std::string j = "{\n";
+    char b[512];
+    auto kv = [&](const char *k, const std::string &v, bool quote) {
+        j += std::string("  \"") + k + "\": " + (quote ? "\"" + json_escape(v) + "\"" : v) + ",\n";
+    };
+    auto u = [&](const char *k, uint64_t v) { kv(k, std::to_string(v), false); };
+    auto d = [&](const char *k, double v) {
+        std::snprintf(b, sizeof b, "%.6g", v);
+        kv(k, b, false);
+    };
+    kv("scene", f.scene, true);
+    kv("algorithm", f.algorithm, true);
+    u("seed", f.seed);
+    kv("status", f.status, true);
+    kv("failure", f.failure, true);
+    d("time_s", f.time_s);
+    d("task_s", f.task_s);
+    u("stages", (uint64_t)f.stages);
+    u("stages_done", (uint64_t)f.stages_done);
+    u("regrasps", (uint64_t)f.regrasps);
+    u("segments", f.segments);
+    u("tree_created", st.tree_nodes);
+    u("tree_main", f.tree_main);
+    u("roots_created", st.forest_roots_created);
+    u("roots_reconnected", st.forest_roots_reconnected);
+    u("roots_left", f.roots_left);
+    u("dropped", st.nodes_killed);
+    u("node_checks", st.node_checks);
+    u("edge_checks", st.edge_checks);
+    u("edges", st.edges_checked);
+    u("shortcut_edge_checks", st.shortcut_checks);
+    u("shortcut_removed", st.shortcut_removed);
+    u("prefilter_checks", st.prefilter_checks);
+    u("broad", cs.broad_tests);
+    u("narrow", cs.narrow_tests);
+    u("nn", st.nn_queries);
+    u("grasp_attempts", st.grasp_attempts);
+    u("place_attempts", st.place_attempts);
+    d("len_before", st.path_length_before);
+    d("len_after", st.path_length_after);
+    // Wall time per category [s]; they partition the accounted time (from
+    // the start of main's work to this write).
+    j += "  \"time_by_category_s\": {";
+    for (int c = 0; c < pf::kCats; ++c) {
+        std::snprintf(b, sizeof b, "%s\"%s\": %.6g", c ? ", " : "", pf::name((pf::Cat)c), p.s[c]);
+        j += b;
+    }
+    j += "},\n  \"time_share\": {";
+    for (int c = 0; c < pf::kCats; ++c) {
+        std::snprintf(b, sizeof b, "%s\"%s\": %.4f", c ? ", " : "", pf::name((pf::Cat)c),
+                      total > 0.0 ? p.s[c] / total : 0.0);
+        j += b;
+    }
+    j += "},\n  \"scopes_by_category\": {";
+    for (int c = 0; c < pf::kCats; ++c) {
+        std::snprintf(b, sizeof b, "%s\"%s\": %llu", c ? ", " : "", pf::name((pf::Cat)c),
+                      (unsigned long long)p.scopes[c]);
+        j += b;
+    }
+    j += "},\n";
+    d("accounted_s", total);
+    // Collision checks inside shortcutting (part of the shortcut figure): with
+    // time_by_category_s.collision the whole collision-checking time.
+    std::snprintf(b, sizeof b, "%.6g", p.collision_in_shortcut_s);
+    j += std::string("  \"collision_in_shortcut_s\": ") + b + "\n}\n";
+    const std::string tmp = path + ".tmp." + std::to_string((long)getpid());
+    FILE *fp = std::fopen(tmp.c_str(), "w");
+    if (!fp) {
+        std::fprintf(stderr, "planner: --stats-json: %s: %s\n", tmp.c_str(), std::strerror(errno));
+        return false;
+    }
+    const bool wrote = std::fwrite(j.data(), 1, j.size(), fp) == j.size();
+    const bool closed = std::fclose(fp) == 0;
+    if (!wrote || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
+        std::fprintf(stderr, "planner: --stats-json: writing %s: %s\n", path.c_str(), std::strerror(errno));
+        std::remove(tmp.c_str());
+        return false;
+    }
+    return true;
+}
 
 }  // namespace
 
@@ -116,6 +236,7 @@ int main(int argc, char **argv) {
     uint64_t seed = 1;
     double time_limit_s = 60.0;
     bool verbose = false;
+    std::string stats_path;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto value = [&](const char *what) -> const char * {
@@ -147,6 +268,12 @@ int main(int argc, char **argv) {
                              algorithm.c_str());
                 return kExitBadInput;
             }
+        } else if (a == "--stats-json") {
+            stats_path = value("--stats-json");
+            if (stats_path.empty()) {
+                std::fprintf(stderr, "planner: --stats-json: empty file name\n");
+                return kExitBadInput;
+            }
         } else if (a == "--verbose") {
             verbose = true;
         } else if (a == "-h" || a == "--help") {
@@ -174,6 +301,9 @@ int main(int argc, char **argv) {
     // exists (OMPL rejects seed 0, so the seed is offset by one).
     ompl::RNG::setSeed((std::uint_fast32_t)(seed + 1));
     ompl::msg::setLogLevel(verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_WARN);
+    // The time accounting runs only for --stats-json (a plain run pays one
+    // branch per timed call); it never feeds back into a choice.
+    if (!stats_path.empty()) plan::prof::start();
     const auto t_start = std::chrono::steady_clock::now();
     auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
 
@@ -190,7 +320,9 @@ int main(int argc, char **argv) {
 
     plan::TaskOptions topt;
     topt.seed = seed;
+    plan::AssemblyTask task;
     {
+        plan::prof::Scope timed(plan::prof::Task);
         plan::Q home_q;
         for (int j = 0; j < UR5E_DOF; ++j) home_q[j] = sc.home[j];
         const std::string bad = reach_error(sc, topt, plan::Arm(sc.robot_base, sc.gripper), home_q);
@@ -198,13 +330,12 @@ int main(int argc, char **argv) {
             std::fprintf(stderr, "planner: %s\n", bad.c_str());
             return kExitBadInput;
         }
-    }
-    plan::AssemblyTask task;
-    try {
-        task = plan::build_task(sc, topt);
-    } catch (const plan::TaskError &e) {
-        std::fprintf(stderr, "planner: no plan: %s\n", e.what());
-        return kExitNoPlan;
+        try {
+            task = plan::build_task(sc, topt);
+        } catch (const plan::TaskError &e) {
+            std::fprintf(stderr, "planner: no plan: %s\n", e.what());
+            return kExitNoPlan;
+        }
     }
     const double t_task = elapsed();
 
@@ -296,8 +427,22 @@ int main(int argc, char **argv) {
         tree_size = stats.tree_nodes;
     }
     const double t_plan = elapsed();
+    RunFacts facts;
+    facts.scene = sc.name;
+    facts.algorithm = algorithm;
+    facts.seed = seed;
+    facts.time_s = t_plan;
+    facts.task_s = t_task;
+    facts.stages = S;
+    facts.stages_done = stage_no;
+    facts.regrasps = regrasps;
+    facts.tree_main = tree_size;
+    facts.roots_left = forest;
     if (!ok) {
         std::fprintf(stderr, "planner: no plan within %.1f s: %s\n", time_limit_s, failure.c_str());
+        facts.status = "no_plan";
+        facts.failure = failure;
+        if (!stats_path.empty()) write_stats_json(stats_path, facts, stats);
         return kExitNoPlan;
     }
 
@@ -327,5 +472,10 @@ int main(int argc, char **argv) {
                  (unsigned long long)cs.narrow_tests, (unsigned long long)stats.nn_queries,
                  (unsigned long long)stats.grasp_attempts, (unsigned long long)stats.place_attempts,
                  stats.path_length_before, stats.path_length_after);
+    if (!stats_path.empty()) {
+        facts.status = "planned";
+        facts.segments = steps.size();
+        if (!write_stats_json(stats_path, facts, stats)) return kExitBadInput;
+    }
     return kExitOk;
 }

@@ -2,7 +2,8 @@
 include planner/task.mk
 
 PLANNER_MOTION_SRCS := planner/arm.cpp planner/motion_kit.cpp planner/stage_world.cpp \
-                       planner/assembly_planner.cpp planner/baseline.cpp planner/plan_output.cpp
+                       planner/assembly_planner.cpp planner/baseline.cpp planner/plan_output.cpp \
+                       planner/profile.cpp
 PLANNER_MAIN_SRCS   := planner/main.cpp
 LIB_PLANMOTION      := $(LIBDIR)/libplanmotion.a
 PLANNER_BIN         := $(BIN)/planner

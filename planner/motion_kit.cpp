@@ -1,4 +1,5 @@
 #include "motion_kit.hpp"
+#include "profile.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -77,11 +78,13 @@ Moment MotionKit::done() const {
 }
 
 bool MotionKit::node_static(const Q &q, const Moment &m) {
+    prof::Scope timed(prof::Collision);
     ++stats_.node_checks;
     return world_.static_ok(q, m);
 }
 
 bool MotionKit::node_full(const Q &q, const Moment &m) {
+    prof::Scope timed(prof::Collision);
     ++stats_.node_checks;
     return ur5e_within_limits(q.data()) && world_.full_ok(q, m);
 }
@@ -89,6 +92,7 @@ bool MotionKit::node_full(const Q &q, const Moment &m) {
 bool MotionKit::edge_full(const Q &a, const Q &b, const Moment &m, Q *hit) {
     const int n = (int)std::ceil(q_maxnorm(a, b) / p_.edge_resolution);
     if (n <= 1) return true;
+    prof::Scope timed(prof::Collision);
     ++stats_.edges_checked;
     // Midpoints first (as OMPL's DiscreteMotionValidator): a collision in
     // the middle of an edge is found after few checks.
@@ -363,6 +367,7 @@ static double path_length(const std::vector<Q> &path) {
 }
 
 void MotionKit::shortcut(std::vector<Q> &path, const Moment &m, ompl::RNG &rng) {
+    prof::Scope timed(prof::Shortcut);
     const uint64_t c0 = stats_.edge_checks;
     stats_.path_length_before += path_length(path);
     if (p_.shortcut && path.size() > 2) {

@@ -57,22 +57,35 @@ def built_with_asan(exe):
 
 
 def parser_unit():
-    # The summary line as planner/main.cpp prints it, with distinct numbers.
-    line = ("planner: planned formation9 with paper in 0.512 s (task 0.021 s): 3 stages, 1 re-grasps, 17 segments; "
-            "tree 411 nodes created (300 in the main tree), forest roots 5 created / 4 reconnected (1 left), "
-            "nodes dropped 2; collision checks 3081 node + 12345 edge (99 edges), narrow phase 777, nn queries 650; "
-            "grasp attempts 8, place attempts 6; joint path 12.34 -> 5.67 rad after shortcutting\n")
-    r = bench.parse_planner({"rc": 0, "err": "planner: formation9: 4 pieces, 3 stages (1 re-grasps), x\n" + line,
+    # A --stats-json object as planner/main.cpp writes it, with distinct numbers.
+    stats = {"scene": "formation9", "algorithm": "paper", "seed": 1, "status": "planned", "failure": "",
+             "time_s": 0.512, "task_s": 0.021, "stages": 3, "stages_done": 3, "regrasps": 1, "segments": 17,
+             "tree_created": 411, "tree_main": 300, "roots_created": 5, "roots_reconnected": 4, "roots_left": 1,
+             "dropped": 2, "node_checks": 3081, "edge_checks": 12345, "edges": 99, "shortcut_edge_checks": 55,
+             "shortcut_removed": 7, "prefilter_checks": 66, "broad": 8888, "narrow": 777, "nn": 650,
+             "grasp_attempts": 8, "place_attempts": 6, "len_before": 12.34, "len_after": 5.67,
+             "time_by_category_s": {"rest": 0.05, "collision": 0.2, "ik": 0.1, "nn": 0.01, "shortcut": 0.09,
+                                    "task": 0.05},
+             "time_share": {"rest": 0.1, "collision": 0.4, "ik": 0.2, "nn": 0.02, "shortcut": 0.18, "task": 0.1},
+             "accounted_s": 0.5, "collision_in_shortcut_s": 0.08}
+    r = bench.parse_planner({"rc": 0, "err": "planner: formation9: 4 pieces, 3 stages (1 re-grasps), x\n",
                              "wall_s": 0.6, "cpu_s": 0.5, "maxrss_mb": 10, "load_before": [1, 1, 1],
-                             "load_after": [1, 1, 1]})
+                             "load_after": [1, 1, 1]}, stats)
     want = {"time_s": 0.512, "node_checks": 3081, "edge_checks": 12345, "nn": 650, "tree_created": 411,
             "roots_created": 5, "roots_reconnected": 4, "regrasps": 1, "len_before": 12.34, "len_after": 5.67,
-            "solved": True}
+            "shortcut_edge_checks": 55, "narrow": 777, "solved": True, "share_ik": 0.2}
     bad = {k: (r.get(k), v) for k, v in want.items() if r.get(k) != v}
-    check(not bad, "planner summary parser: every counter taken from its place in the line", str(bad))
+    check(not bad, "planner stats parser: every counter taken from its key", str(bad))
+    # (0.2 + 0.08) / 0.5, computed here independently of the parser.
+    check(abs(r["time_share"]["collision_all"] - 0.56) < 1e-12,
+          "planner stats parser: whole collision share adds the checks inside shortcutting",
+          str(r["time_share"]))
+    r = bench.parse_planner({"rc": 0, "err": "", "wall_s": 0.6, "cpu_s": 0.5, "maxrss_mb": 10,
+                             "load_before": [1, 1, 1], "load_after": [1, 1, 1]}, None)
+    check(not r["solved"], "planner parser: exit 0 without its stats JSON is not counted as solved", str(r))
     r = bench.parse_planner({"rc": -11, "err": "planner: stage 1/3 piece L pose 0->1: tree 9, forest roots 1, "
                                                "checks 30, 0.1 s\n", "wall_s": 0.2, "cpu_s": 0.1, "maxrss_mb": 1,
-                             "load_before": [1, 1, 1], "load_after": [1, 1, 1]})
+                             "load_before": [1, 1, 1], "load_after": [1, 1, 1]}, None)
     check(r["status"] == "Crash" and not r["solved"] and r["stages_done"] == 1,
           "planner parser: a run killed by a signal is a crash, not a solution", str(r))
 
@@ -103,8 +116,17 @@ def run_all(build, scratch, out):
     check(len(runs) == 2 and {r["algorithm"] for r in runs} == {"paper", "baseline"},
           "planner: one run per algorithm", "%d runs" % len(runs))
     unparsed = [r["cmd"] for r in runs if r["rc"] == 0 and "node_checks" not in r]
-    check(not unparsed, "planner: the summary of every successful run was parsed (format still matches)",
-          str(unparsed))
+    check(not unparsed, "planner: the --stats-json of every successful run was read", str(unparsed))
+    for r in runs:
+        if not r["solved"]:
+            continue
+        ts = r.get("time_share") or {}
+        tot = sum(ts.get(k, 0.0) for k in bench.SHARE_KEYS)
+        check(abs(tot - 1.0) < 0.01, "planner %s: time shares of the categories add up to 1" % r["algorithm"],
+              str(ts))
+        acc = r.get("accounted_s", 0.0)
+        check(acc >= r["time_s"] - 1e-3, "planner %s: accounted time covers the planning time" % r["algorithm"],
+              "%s vs %s" % (acc, r["time_s"]))
     oc = P.get("ompl_check", {})
     if shutil.which("ompl_benchmark_statistics"):
         check(oc.get("ok") and oc.get("runs_read") == {"geometric_AssemblyPlanner": 1, "geometric_BaselinePlanner": 1},
