@@ -96,12 +96,14 @@ void AssemblyPlanner::freeMemory() {
     root_ = home_ = nullptr;
     asc_.clear();
     fg_axes_.clear();
+    fg_rot_.clear();
 }
 
 void AssemblyPlanner::clear() {
     ob::Planner::clear();
     freeMemory();
     keys_.clear();
+    skip_edges_.clear();
     steps_.clear();
     failure_.clear();
 }
@@ -133,6 +135,7 @@ AssemblyPlanner::Node *AssemblyPlanner::new_node(const Q &q) {
     for (int j = 0; j < UR5E_DOF; ++j) v[j] = q[j];
     const Eigen::Isometry3d T = kit_.arm().tcp_world(q);
     n->gcp = T.translation();
+    n->R = T.linear();
     n->z = T.linear().col(2);
     ++kit_.stats().tree_nodes;
     return n;
@@ -154,6 +157,7 @@ AssemblyPlanner::Node *AssemblyPlanner::add_node(const Q &q, Node *parent, bool 
 // part: a node given to a grasp the arm cannot use would be lost to the others.
 void AssemblyPlanner::associate(Node *n) {
     const MotionParams &p = kit_.params();
+    static const double kMinTrace = 1.0 + 2.0 * std::cos(kLineMaxRotation);
     for (int s = asc_from_; s < kit_.num_stages(); ++s) {
         const auto &ax = fg_axes_[s];
         int best = -1;
@@ -165,6 +169,13 @@ void AssemblyPlanner::associate(Node *n) {
             const Eigen::Vector3d &fz = ax[fg].second;
             const double d = -fz.dot(v);
             if (d <= p.d_safe) continue;
+            // The approach from the node is one straight TCP line (Algorithm
+            // 3): a node turned further from the grasp than a line can turn
+            // (kLineMaxRotation) is no candidate, and counted for the grasp it
+            // would make the grasp with the most associated nodes one whose
+            // candidates all fail (measured: trees grown to 4000 nodes). The
+            // rotation angle from the trace: tr(Rg^T Rn) = 1 + 2 cos(angle).
+            if ((fg_rot_[s][fg].cwiseProduct(n->R)).sum() < kMinTrace) continue;
             const double len = v.norm();
             const double alpha = fz.dot(n->z);
             const double beta = -fz.dot(v) / len;
@@ -400,7 +411,22 @@ int AssemblyPlanner::key_of(const Moment &m) {
 // against the scene of moment m: nodes, then edges at fine resolution. A
 // node in collision is dropped (its children become forest roots); a
 // colliding edge (a, b) is deleted and b joins FR.
+//
+// The path through the tree is often far round (it runs through the node
+// where the tree happened to branch; the paper names this its main
+// inefficiency), and the shortcutting of the final motion (10b) replaces it
+// by straighter edges whenever they are free. So the check is spent on the
+// path that will be used: after the nodes, the straight edge root -> target;
+// when that collides, the path is walked from the root, at each node trying
+// the edge to one of the furthest later nodes of the path first (at most
+// kSkipTries, each checked at fine resolution against the same moment) and
+// taking the tree edge only when none is free. A tree edge found in
+// collision is cut, as the paper says. Whatever is returned is checked
+// nodes and edges; the tree, its lazy edges and FR are the paper's. Results
+// of such non-tree edges are kept per (from, to, moment): a target retried
+// while the tree grows does not pay for the same edge again.
 bool AssemblyPlanner::find_path(Node *target, const Moment &m, std::vector<Node *> &path) {
+    constexpr int kSkipTries = 3;
     path.clear();
     for (Node *x = target; x; x = x->parent) path.push_back(x);
     std::reverse(path.begin(), path.end());
@@ -418,20 +444,49 @@ bool AssemblyPlanner::find_path(Node *target, const Moment &m, std::vector<Node 
         }
         x->node_key = key;
     }
-    for (size_t i = 1; i < path.size(); ++i) {
-        Node *b = path[i];
-        if (b->edge_key == key) continue;
-        Q hit;
-        if (!kit_.edge_full(path[i - 1]->q, b->q, m, &hit)) {
-            if (kit_.params().verbose)
-                std::fprintf(stderr, "  path: edge %u -> %u (%zu of %zu): %s\n", path[i - 1]->id, b->id, i,
-                             path.size() - 1, kit_.explain(hit, m).c_str());
-            bad_edges_.insert(edge_id(path[i - 1], b));
-            cut(b);
-            return false;
+    auto skip_free = [&](Node *a, Node *b) {
+        const auto k = std::make_tuple(a->id, b->id, key);
+        auto it = skip_edges_.find(k);
+        if (it == skip_edges_.end()) it = skip_edges_.emplace(k, kit_.edge_full(a->q, b->q, m)).first;
+        return it->second;
+    };
+    const size_t n = path.size();
+    std::vector<Node *> used{path[0]};
+    size_t i = 0;
+    while (i + 1 < n) {
+        // Every remaining tree edge already checked at this moment: take them.
+        bool all_known = true;
+        for (size_t k = i + 1; k < n && all_known; ++k) all_known = path[k]->edge_key == key;
+        if (all_known) {
+            used.insert(used.end(), path.begin() + i + 1, path.end());
+            break;
         }
-        b->edge_key = key;
+        size_t next = i + 1;
+        int tries = 0;
+        for (size_t j = n - 1; j > i + 1 && tries < kSkipTries; --j, ++tries)
+            if (skip_free(path[i], path[j])) {
+                next = j;
+                break;
+            }
+        if (next == i + 1) {
+            Node *b = path[i + 1];
+            if (b->edge_key != key) {
+                Q hit;
+                if (!kit_.edge_full(path[i]->q, b->q, m, &hit)) {
+                    if (kit_.params().verbose)
+                        std::fprintf(stderr, "  path: edge %u -> %u (%zu of %zu): %s\n", path[i]->id, b->id, i + 1,
+                                     n - 1, kit_.explain(hit, m).c_str());
+                    bad_edges_.insert(edge_id(path[i], b));
+                    cut(b);
+                    return false;
+                }
+                b->edge_key = key;
+            }
+        }
+        used.push_back(path[next]);
+        i = next;
     }
+    path.swap(used);
     return true;
 }
 
@@ -575,6 +630,16 @@ bool AssemblyPlanner::grasp_part(int s, StagePlan &sp, const ob::PlannerTerminat
             auto &l = asc_[s][fg];
             l.erase(std::remove_if(l.begin(), l.end(), [&](const Asc &a) { return a.n == cand; }), l.end());
         };
+        // What line() would refuse before its first step costs no collision
+        // check: test it before the path to the candidate is checked.
+        std::string why;
+        if (!kit_.line_can_start(cand->q, kit_.pregrasp_pose(s, fg), &why)) {
+            if (kit_.params().verbose)
+                std::fprintf(stderr, "  grasp %d: approach to the pre-grasp from %u (%.3f m): %s\n", fg, cand->id,
+                             cd, why.c_str());
+            drop();
+            continue;
+        }
         if (!find_path(cand, m, path)) {
             if (kit_.params().verbose) std::fprintf(stderr, "  grasp %d: path to candidate %u collides\n", fg, cand->id);
             drop();
@@ -582,7 +647,6 @@ bool AssemblyPlanner::grasp_part(int s, StagePlan &sp, const ob::PlannerTerminat
         }
         // Approach the pre-grasp, then the grasp, in task space; the steps
         // become tree nodes as they are verified.
-        std::string why;
         const bool pre_ok = kit_.line(cand->q, kit_.pregrasp_pose(s, fg), m, to_pre, &why);
         if (!pre_ok) {
             if (kit_.params().verbose)
@@ -726,11 +790,14 @@ ob::PlannerStatus AssemblyPlanner::solve(const ob::PlannerTerminationCondition &
     const int S = kit_.num_stages();
     asc_.assign(S, {});
     fg_axes_.assign(S, {});
+    fg_rot_.assign(S, {});
     for (int s = 0; s < S; ++s) {
         const Stage &st = kit_.stage(s);
         asc_[s].assign(st.feasible.size(), {});
-        for (const StageGrasp &g : st.feasible)
+        for (const StageGrasp &g : st.feasible) {
             fg_axes_[s].emplace_back(g.T_world_tcp_pick.translation(), g.T_world_tcp_pick.linear().col(2));
+            fg_rot_[s].push_back(g.T_world_tcp_pick.linear());
+        }
     }
     asc_from_ = 0;
     root_ = home_ = add_node(home, nullptr);

@@ -71,6 +71,7 @@ private:
         std::vector<Node *> children;
         Eigen::Vector3d gcp = Eigen::Vector3d::Zero();  // grasp centre point (TCP) at q, world [m]
         Eigen::Vector3d z = Eigen::Vector3d::Zero();    // hand approach axis at q, world
+        Eigen::Matrix3d R = Eigen::Matrix3d::Identity(); // TCP orientation at q, world
         int node_key = -1;                  // moment in which the node was full-checked
         int edge_key = -1;                  // moment in which the edge parent->this was checked
         bool in_main = false;               // connected to the root
@@ -121,9 +122,12 @@ private:
     int asc_from_ = 0;                                        // first stage new nodes are associated with
     std::vector<std::vector<std::vector<Asc>>> asc_;          // [stage][fg] associated nodes
     std::vector<std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>> fg_axes_;  // [stage][fg] (gcp, z)
+    std::vector<std::vector<Eigen::Matrix3d>> fg_rot_;        // [stage][fg] TCP orientation at the pick
     const std::vector<std::pair<int, Q>> *bias_goals_ = nullptr;  // grasp phase: pre-grasp configurations
     const Node *bias_node_ = nullptr;                         // move phase: the pre-target
     std::map<std::tuple<int, int, int, long>, int> keys_;
+    // Non-tree edges find_path checked: (from id, to id, moment key) -> free.
+    std::map<std::tuple<uint32_t, uint32_t, int>, bool> skip_edges_;
     // Edges found in collision in the current phase (ids, smaller first):
     // never linked again, or the same cut would repeat forever.
     std::set<std::pair<uint32_t, uint32_t>> bad_edges_;

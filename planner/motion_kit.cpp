@@ -16,8 +16,6 @@ constexpr double kGripSqueeze_m = 0.004;
 // Goal configurations kept per grasp (IK branches in the sampling box and
 // nearest the reference first); each costs three verified lines.
 constexpr size_t kGoalsPerGrasp = 2;
-// Largest rotation of the TCP along one line [rad] (135 degrees).
-constexpr double kLineMaxRotation = 0.75 * M_PI;
 
 MotionKit::MotionKit(const AssemblyTask &task, const Arm &arm, World &world, const gripper_params_t &gripper,
                      const MotionParams &p, MotionStats &stats)
@@ -117,11 +115,8 @@ bool MotionKit::edge_full(const Q &a, const Q &b, const Moment &m, Q *hit) {
     return true;
 }
 
-bool MotionKit::line(const Q &q0, const Eigen::Isometry3d &T_target, const Moment &m, std::vector<Q> &out,
-                     std::string *why) {
-    out.clear();
+bool MotionKit::line_can_start(const Q &q0, const Eigen::Isometry3d &T_target, std::string *why) const {
     const Eigen::Isometry3d T0 = arm_.tcp_world(q0);
-    const double dp = (T_target.translation() - T0.translation()).norm();
     const double ang = Eigen::AngleAxisd(T_target.linear() * T0.linear().transpose()).angle();
     // Near a half turn the shortest rotation (slerp) is ambiguous: a follower
     // of the line could turn the other way round and end 2 pi away.
@@ -133,6 +128,16 @@ bool MotionKit::line(const Q &q0, const Eigen::Isometry3d &T_target, const Momen
         if (why) *why = "line starts too close to a singularity for Jacobian tracking";
         return false;
     }
+    return true;
+}
+
+bool MotionKit::line(const Q &q0, const Eigen::Isometry3d &T_target, const Moment &m, std::vector<Q> &out,
+                     std::string *why) {
+    out.clear();
+    if (!line_can_start(q0, T_target, why)) return false;
+    const Eigen::Isometry3d T0 = arm_.tcp_world(q0);
+    const double dp = (T_target.translation() - T0.translation()).norm();
+    const double ang = Eigen::AngleAxisd(T_target.linear() * T0.linear().transpose()).angle();
     const int n = std::max(1, (int)std::max(std::ceil(dp / p_.approach_step), std::ceil(ang / p_.approach_rot_step)));
     // A joint jump larger than this between two task-space steps means the
     // stepping went through a singularity or changed IK branch.

@@ -17,6 +17,9 @@
 
 namespace plan {
 
+// Largest rotation of the TCP along one straight line [rad] (135 degrees).
+constexpr double kLineMaxRotation = 0.75 * M_PI;
+
 struct MotionParams {
     double pr = 0.3;                  // probability of a grasp / connect attempt per iteration
     double d_safe = 0.0622;           // node-grasp association: least retreat behind the grasp [m]
@@ -96,6 +99,10 @@ public:
     // edge. out gets the steps (last = at target). why on failure.
     bool line(const Q &q0, const Eigen::Isometry3d &T_target, const Moment &m, std::vector<Q> &out,
               std::string *why = nullptr);
+    // The checks line() makes before its first step (no collision check, no
+    // IK): the rotation to T_target is within kLineMaxRotation and q0 is
+    // conditioned well enough for Jacobian tracking.
+    bool line_can_start(const Q &q0, const Eigen::Isometry3d &T_target, std::string *why = nullptr) const;
     // Pad rotation from r0 to r1 at configuration q (held piece or open fingers).
     bool rotation_ok(const Q &q, const Moment &m_at_r1, double r0, double r1);
 
