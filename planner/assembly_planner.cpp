@@ -569,6 +569,38 @@ std::string AssemblyPlanner::stage_name(int s) const {
            std::to_string(st.k_from) + " -> " + std::to_string(st.k_to) + ")";
 }
 
+// Goal-bias targets of the grasp phase of stage s (sampling only, not part of
+// the paper's algorithms): per usable grasp up to two IK configurations of
+// its standoff pose behind d_safe (else of its pre-grasp), free at the reach
+// moment and able to start the approach line. Unlike the baseline's goals
+// (MotionKit::pregrasp_goals) their approach lines and lift are not planned
+// here: Grasp_Part checks those for the candidate it picks, and planning
+// them for every target cost the paper algorithm as much as its whole search
+// (measured, callgrind: a third of the instructions on formation5).
+const std::vector<std::pair<int, Q>> &AssemblyPlanner::bias_targets(int s) {
+    bias_store_.clear();
+    const uint64_t c0 = kit_.stats().node_checks;
+    const std::vector<char> &u = kit_.usable(s);
+    std::vector<Q> sols;
+    for (int fg = 0; fg < (int)u.size(); ++fg) {
+        if (!u[fg]) continue;
+        const Moment m = kit_.reach(s, fg);
+        for (const double extra : {0.03, -1.0}) {
+            const Eigen::Isometry3d T = extra > 0.0 ? kit_.standoff_pose(s, fg, extra) : kit_.pregrasp_pose(s, fg);
+            kit_.arm().ik_all(T, root_->q, sols);
+            int kept = 0;
+            for (const Q &q : sols) {
+                if (!kit_.line_can_start(q, kit_.pregrasp_pose(s, fg)) || !kit_.node_full(q, m)) continue;
+                bias_store_.emplace_back(fg, q);
+                if (++kept >= 2) break;
+            }
+            if (kept > 0) break;
+        }
+    }
+    kit_.stats().prefilter_checks += kit_.stats().node_checks - c0;
+    return bias_store_;
+}
+
 // Algorithm 3.
 bool AssemblyPlanner::grasp_part(int s, StagePlan &sp, const ob::PlannerTerminationCondition &ptc) {
     std::vector<char> usable = kit_.usable(s);
@@ -578,7 +610,7 @@ bool AssemblyPlanner::grasp_part(int s, StagePlan &sp, const ob::PlannerTerminat
     }
     asc_from_ = s;
     bad_edges_.clear();
-    bias_goals_ = &kit_.pregrasp_goals(s, root_->q);
+    bias_goals_ = &bias_targets(s);
     bias_node_ = nullptr;
     if (kit_.params().verbose) {
         std::string u;

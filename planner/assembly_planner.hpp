@@ -106,6 +106,7 @@ private:
     bool find_path(Node *target, const Moment &m, std::vector<Node *> &path);
     bool reach_node(Node *t, const Moment &m, const ompl::base::PlannerTerminationCondition &ptc,
                     long budget);
+    const std::vector<std::pair<int, Q>> &bias_targets(int s);
     bool grasp_part(int s, StagePlan &sp, const ompl::base::PlannerTerminationCondition &ptc);
     bool move_part(int s, StagePlan &sp, const ompl::base::PlannerTerminationCondition &ptc);
     void report(int s, double t0);
@@ -123,7 +124,8 @@ private:
     std::vector<std::vector<std::vector<Asc>>> asc_;          // [stage][fg] associated nodes
     std::vector<std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>> fg_axes_;  // [stage][fg] (gcp, z)
     std::vector<std::vector<Eigen::Matrix3d>> fg_rot_;        // [stage][fg] TCP orientation at the pick
-    const std::vector<std::pair<int, Q>> *bias_goals_ = nullptr;  // grasp phase: pre-grasp configurations
+    const std::vector<std::pair<int, Q>> *bias_goals_ = nullptr;  // grasp phase: standoff configurations
+    std::vector<std::pair<int, Q>> bias_store_;               // what bias_targets() returned last
     const Node *bias_node_ = nullptr;                         // move phase: the pre-target
     std::map<std::tuple<int, int, int, long>, int> keys_;
     // Non-tree edges find_path checked: (from id, to id, moment key) -> free.
