@@ -962,7 +962,9 @@ def report_md(cfg, sections, before_map, before_dates):
         md += ["Timeout = the planner gave up at the time limit; abort = it stopped earlier with a reason (e.g. "
                "no grasp could be reached); crash = killed by a signal. "
                "Counter columns are medians over the solved runs (read from the planner's `--stats-json`); "
-               "re-grasps come from the task layer and are counted for every run.", ""]
+               "re-grasps come from the task layer and are counted for every run. *path rad before*: the joint "
+               "paths the algorithm returned before the final shortcutting; for the paper algorithm (since commit "
+               "23620b9) Find_Path already returns a shortened, checked path, not the raw tree path.", ""]
         fails = [(r["formation"], r["algorithm"], f) for r in rows for f in r["failures"]]
         if fails:
             md += ["Failures (up to three distinct messages per row):", ""]
@@ -986,6 +988,18 @@ def report_md(cfg, sections, before_map, before_dates):
             md.append("")
         else:
             md += ["**Time shares: no run reported them** (the planner binary predates `--stats-json`?).", ""]
+        ab = os.path.join(cfg.out, "data", "planner_ab.md")
+        if os.path.exists(ab):
+            md += ["### Before / after the paper algorithm's optimisation (interleaved A/B)", "",
+                   "From `bench/planner_ab.py` (not rerun by `make bench`; its own date and load below). "
+                   "*before* = the paper algorithm as it was (commit 8f56846), *after* = commit 32c3b3a: Find_Path "
+                   "checks the path that will be used, the association's rotation limit, the line precheck "
+                   "before the path check, goal-bias targets without planned lines (planner/README.md), "
+                   "*after_nostats* = the same binary without `--stats-json` (the overhead of the time "
+                   "accounting), *baseline* = RRTConnect per stage (its plans are byte-identical before and "
+                   "after).", ""]
+            with open(ab) as f:
+                md += [f.read().rstrip("\n"), ""]
         md += ["![planner box plot](planner_time_boxplot.png)", ""]
         oc = P.get("ompl_check", {})
         md += ["OMPL benchmark logs (one per formation, both algorithms as two planners; the text format of "
