@@ -115,10 +115,23 @@ static int validate_line(exec_core_t *c, const wpf_segment_t *seg, const double 
 
 int exec_core_init(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *traj, double dt, wpf_error_t *err)
 {
+    return exec_core_init_scaled(c, plan, traj, dt, 1.0, err);
+}
+
+int exec_core_init_scaled(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *traj, double dt, double speed_scale,
+                          wpf_error_t *err)
+{
     memset(c, 0, sizeof *c);
+    if (!(speed_scale > 0.0 && speed_scale <= 1.0)) {   /* also NaN */
+        err->line = 0;
+        err->col = 0;
+        snprintf(err->msg, sizeof err->msg, "speed scale %g outside (0, 1]", speed_scale);
+        return -1;
+    }
     c->plan = plan;
     c->traj = traj;
     c->dt = dt;
+    c->speed_scale = speed_scale;
     c->seg = -1;
     fsm_init(&c->fsm);
 
@@ -138,10 +151,12 @@ int exec_core_init(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *traj, do
     c->limits.grip_width_max_m = gp.width_max_m;
     c->limits.grip_rot_max_rad = gp.rot_limit_rad;
 
+    /* Speed scale: velocity x F, acceleration x F^2 is the same trajectory
+     * played 1/F times slower (q(t) becomes q(F t)). */
     double vmax[UR5E_DOF], amax[UR5E_DOF];
     for (int j = 0; j < UR5E_DOF; j++) {
-        vmax[j] = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_VEL_LIMIT_RAD_S;
-        amax[j] = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_ACC_LIMIT_RAD_S2;
+        vmax[j] = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_VEL_LIMIT_RAD_S * speed_scale;
+        amax[j] = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_ACC_LIMIT_RAD_S2 * speed_scale * speed_scale;
     }
     if (traj_plan_build(plan, vmax, amax, traj, err) != 0) return -1;
 
@@ -221,8 +236,12 @@ static void enter_segment(exec_core_t *c, const exec_feedback_t *fb)
         double T0[16], T1[16];
         jctrl_tcp_pose(&c->jc, c->sp.q_rad, T0);
         wpf_line_target(s, T1);
-        if (line_ref_init(&c->line, T0, T1, s->speed_m_s) != 0 ||
-            sprofile_move(&c->prof, 0.0, 1.0, c->line.s_vel_max, c->line.s_acc_max) != 0)
+        int rc = line_ref_init(&c->line, T0, T1, s->speed_m_s);
+        /* Speed scale: the line's path profile (speed and rotation rate x F,
+         * accelerations x F^2) runs 1/F times slower along the same line. */
+        c->line.s_vel_max *= c->speed_scale;
+        c->line.s_acc_max *= c->speed_scale * c->speed_scale;
+        if (rc != 0 || sprofile_move(&c->prof, 0.0, 1.0, c->line.s_vel_max, c->line.s_acc_max) != 0)
             exec_core_fault(c, EXEC_FAULT_LIMIT, 0, 0, "segment %d (plan line %d): cannot build the line reference",
                             c->seg, s->line);
         break;

@@ -89,6 +89,7 @@ typedef struct {
     jctrl_params_t jc;            /* Jacobian controller parameters */
     exec_limits_t limits;         /* limit layer */
     double dt;                    /* tick period [s] */
+    double speed_scale;           /* --speed-scale F in (0, 1]: joint vel x F, acc x F^2; line speed x F [1] */
     fsm_t fsm;
 
     /* segment execution */
@@ -142,6 +143,15 @@ typedef struct {
  * planned start, within limits, sigma_min above the singular threshold).
  * Returns 0, or -1 with err naming the plan line. */
 int exec_core_init(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *traj, double dt, wpf_error_t *err);
+/* The same at a speed scale F (a teach pendant's speed slider): joint
+ * segments are time-parameterised with the planned velocity limits x F and
+ * acceleration limits x F^2, line segments' path profiles likewise (speed x F,
+ * acceleration x F^2), so every motion keeps its path and its shape and only
+ * takes 1/F as long. Grip segments are unchanged; the limit layer and the
+ * hold after a fault keep the real (unscaled) limits. exec_core_init is
+ * F = 1. F outside (0, 1] is refused (-1, err->line 0). */
+int exec_core_init_scaled(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *traj, double dt, double speed_scale,
+                          wpf_error_t *err);
 
 /* INIT -> READY: the first feedback arrived. Checks the arm is at the plan's
  * home (EXEC_HOME_TOL_RAD) and takes the measured state as the first

@@ -4,6 +4,8 @@
  *             [--lcm URL | --no-lcm] [--feedback-timeout-ms MS] [--recorder PATH] [--telemetry-every N]
  *             [--heartbeat-timeout-ms MS]   (default: UR5E_CAN_HEARTBEAT_TIMEOUT_MS in real time,
  *                                            EXEC_LOCKSTEP_HEARTBEAT_TIMEOUT_MS in lockstep)
+ *             [--speed-scale F]   0 < F <= 1, default 1: joint segments with velocity limits x F and
+ *                                 acceleration limits x F^2, lines at speed x F (exec_core_init_scaled)
  * Exit status: 0 done, 1 fault or set-up failure, 2 bad plan or usage, 3 e-stop. */
 #include <errno.h>
 #include <math.h>
@@ -22,7 +24,11 @@ static void usage(FILE *f)
             "usage: executive --check PLAN\n"
             "       executive --can IFACE PLAN [--rate HZ] [--lockstep] [--realtime-priority enforce|try|off]\n"
             "                 [--lcm URL | --no-lcm] [--feedback-timeout-ms MS] [--recorder PATH]\n"
-            "                 [--telemetry-every N] [--heartbeat-timeout-ms MS]\n");
+            "                 [--telemetry-every N] [--heartbeat-timeout-ms MS] [--speed-scale F]\n"
+            "  --speed-scale F  0 < F <= 1 (default 1), like a teach pendant's speed slider: joint\n"
+            "                   segments planned with velocity limits x F and acceleration limits x F^2,\n"
+            "                   line segments at speed x F (same paths, 1/F times as long); grips\n"
+            "                   unchanged; the limit layer still checks the full limits\n");
 }
 
 static int parse_double(const char *opt, const char *s, double lo, double hi, double *out)
@@ -40,6 +46,10 @@ static int parse_double(const char *opt, const char *s, double lo, double hi, do
 
 int main(int argc, char **argv)
 {
+    if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
+        usage(stdout);
+        return EXEC_EXIT_DONE;
+    }
     if (argc == 3 && strcmp(argv[1], "--check") == 0) return check_executive(argv[2], EXEC_RATE_DEFAULT_HZ);
 
     static char default_recorder[256];
@@ -55,7 +65,8 @@ int main(int argc, char **argv)
                          .feedback_timeout_ms = EXEC_LOCKSTEP_TIMEOUT_MS_DEFAULT,
                          .recorder_path = default_recorder,
                          .telemetry_every = 0,        /* 0: per mode, see below */
-                         .heartbeat_timeout_ms = 0};   /* 0: per mode, see below */
+                         .heartbeat_timeout_ms = 0,   /* 0: per mode, see below */
+                         .speed_scale = 1.0};
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int has_val = i + 1 < argc;
@@ -84,6 +95,16 @@ int main(int argc, char **argv)
         } else if (strcmp(a, "--heartbeat-timeout-ms") == 0 && has_val) {
             if (parse_double(a, argv[++i], 100, 60000, &v) != 0) return EXEC_EXIT_BAD_INPUT;
             opt.heartbeat_timeout_ms = (int)v;
+        } else if (strcmp(a, "--speed-scale") == 0 && has_val) {
+            const char *s = argv[++i];
+            char *end = NULL;
+            errno = 0;
+            v = strtod(s, &end);
+            if (errno != 0 || end == s || *end != '\0' || !(v > 0.0 && v <= 1.0)) {
+                fprintf(stderr, "executive: --speed-scale: expected a number F with 0 < F <= 1, got '%s'\n", s);
+                return EXEC_EXIT_BAD_INPUT;
+            }
+            opt.speed_scale = v;
         } else if (strcmp(a, "--telemetry-every") == 0 && has_val) {
             if (parse_double(a, argv[++i], 1, 1000000, &v) != 0) return EXEC_EXIT_BAD_INPUT;
             opt.telemetry_every = (int)v;

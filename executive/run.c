@@ -38,6 +38,7 @@ typedef struct {
     int64_t lat_n;                               /* samples [count] */
     int64_t missed_deadlines;                    /* ticks whose work ended after the next deadline [count] */
     int64_t feedback_missing_ticks;              /* ticks without a new feedback set [count] */
+    int64_t feedback_missing_run_max;            /* longest run of them while started (real time: the fault is at EXEC_FEEDBACK_MAX_MISSING_TICKS) [count] */
 } timing_stats_t;
 
 static int64_t wall_us(void)
@@ -191,8 +192,9 @@ int run_executive(const run_options_t *opt)
         return EXEC_EXIT_BAD_INPUT;
     }
     const double dt = 1.0 / opt->rate_hz;
-    if (exec_core_init(&g_core, &g_plan, &g_traj, dt, &err) != 0) {
-        fprintf(stderr, "%s:%d:%d: %s\n", opt->plan_path, err.line, err.col, err.msg);
+    if (exec_core_init_scaled(&g_core, &g_plan, &g_traj, dt, opt->speed_scale, &err) != 0) {
+        if (err.line > 0) fprintf(stderr, "%s:%d:%d: %s\n", opt->plan_path, err.line, err.col, err.msg);
+        else fprintf(stderr, "%s: %s\n", opt->plan_path, err.msg);
         return EXEC_EXIT_BAD_INPUT;
     }
     char summary[256];
@@ -219,8 +221,9 @@ int run_executive(const run_options_t *opt)
         can_io_close(&g_can);
         return EXEC_EXIT_FAULT;
     }
-    printf("executive: %s on %s at %.0f Hz, real-time priority %s\n", opt->lockstep ? "lockstep" : "real time",
-           opt->can_ifname, opt->rate_hz, rt_active ? "active" : "off");
+    printf("executive: %s on %s at %.0f Hz, speed scale %g, real-time priority %s\n",
+           opt->lockstep ? "lockstep" : "real time", opt->can_ifname, opt->rate_hz, opt->speed_scale,
+           rt_active ? "active" : "off");
     fflush(stdout);
 
     char plan_name[64], fault_text[320];
@@ -231,7 +234,7 @@ int run_executive(const run_options_t *opt)
     memset(&status, 0, sizeof status);
     memset(&jstate, 0, sizeof jstate);
     timing_stats_t ts = {.lat_min_us = INFINITY, .lat_max_us = 0, .lat_sum_us = 0, .lat_n = 0,
-                         .missed_deadlines = 0, .feedback_missing_ticks = 0};
+                         .missed_deadlines = 0, .feedback_missing_ticks = 0, .feedback_missing_run_max = 0};
 
     const int64_t period_ns = (int64_t)llround(1e9 / opt->rate_hz);
     const int status_every = (int)ceil(EXEC_STATUS_PERIOD_S * opt->rate_hz - 1e-9) > 0
@@ -329,6 +332,8 @@ int run_executive(const run_options_t *opt)
         check_nodes(now_ns, started, opt->heartbeat_timeout_ms);
         if (fb.fresh) missing_run = 0;
         else if (started) missing_run++;
+        if (missing_run > ts.feedback_missing_run_max && !fsm_is_terminal(g_core.fsm.state))
+            ts.feedback_missing_run_max = missing_run;
         if (!opt->lockstep && missing_run > EXEC_FEEDBACK_MAX_MISSING_TICKS) sim_silent = 1;
         if (!opt->lockstep && missing_run > EXEC_FEEDBACK_MAX_MISSING_TICKS && !fsm_is_terminal(g_core.fsm.state))
             exec_core_fault(&g_core, EXEC_FAULT_FEEDBACK_TIMEOUT, 0, UR5E_CAN_NODE_ARM,
@@ -452,11 +457,12 @@ int run_executive(const run_options_t *opt)
     (void)lcm_io_publish_status(&g_lcm, &status);
     printf("executive: final state %s; ticks %ld; line tracking max %.6f m / %.6f rad; joint following max %.6f rad "
            "(joint %d); wake latency min/mean/max "
-           "%.1f/%.1f/%.1f us; missed deadlines %lld; feedback missing ticks %lld; CAN rx %lld (rejected %lld, "
+           "%.1f/%.1f/%.1f us; missed deadlines %lld; feedback missing ticks %lld (longest run %lld); CAN rx %lld (rejected %lld, "
            "stale %lld, overflow %lld) tx %lld; LCM publish errors %lld\n",
            fsm_state_name(g_core.fsm.state), g_core.tick, g_core.tracking_pos_max_m, g_core.tracking_rot_max_rad,
            g_core.following_max_rad, g_core.following_max_joint + 1, status.wake_latency_min_us, status.wake_latency_mean_us, status.wake_latency_max_us,
-           (long long)ts.missed_deadlines, (long long)ts.feedback_missing_ticks, (long long)g_can.rx_frames,
+           (long long)ts.missed_deadlines, (long long)ts.feedback_missing_ticks,
+           (long long)ts.feedback_missing_run_max, (long long)g_can.rx_frames,
            (long long)g_can.rx_rejected, (long long)g_can.rx_stale, (long long)g_can.rx_overflow,
            (long long)g_can.tx_frames, (long long)g_lcm.publish_errors);
     fflush(stdout);

@@ -17,6 +17,7 @@ typedef struct {
     const char *recorder_path;     /* --recorder PATH */
     int telemetry_every;           /* --telemetry-every N: joint state every N ticks */
     int heartbeat_timeout_ms;      /* --heartbeat-timeout-ms: a node is lost after this [ms] */
+    double speed_scale;            /* --speed-scale F, 0 < F <= 1 (exec_core_init_scaled) [1] */
 } run_options_t;
 
 /* Exit statuses of the executive. */
