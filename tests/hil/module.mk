@@ -8,6 +8,8 @@ $(HIL_PLANGEN): $(call objs,tests/hil/make_one_piece_plan.cpp) $(LIB_WPFW) $(LIB
 	$(CXX) $(LDSAN) -o $@ $^ $(call pc_libs,yaml-cpp) -lm
 
 TESTS += tests/hil/test_hil_one_piece.sh
+# The planner's plan of the one-piece scene replayed over vcan (~1 min).
+TESTS += tests/hil/test_hil_planner.sh
 # Planner plans of whole formations replayed over vcan are NOT in make test
 # yet: run by hand (tests/hil/test_hil_formation3.sh, or test_hil_planner.sh
 # SCENE; all five: make validate). Measured 2026-12-14 on formation 3, seed 1:
