@@ -28,7 +28,7 @@ if [ "${1:-}" != --inside ]; then
   for f in /usr/bin/Xvfb /usr/bin/import /usr/bin/lcm-spy /usr/bin/lcm-logplayer /usr/share/java/jchart2d.jar; do
     [ -e "$f" ] || fail "prerequisites: $f missing (make deps: xvfb imagemagick liblcm-java libjchart2d-java)"
   done
-  for f in build/java/ur5e_msgs.jar "$build/tests/viz/spyprobe.jar" "$py" build/gen/python/ur5e_msgs/__init__.py; do
+  for f in "$build/java/ur5e_msgs.jar" "$build/tests/viz/spyprobe.jar" "$py" "$build/gen/python/ur5e_msgs/__init__.py"; do
     [ -e "$f" ] || fail "prerequisites: $f missing (make viz $f)"
   done
   rm -rf "$art" && mkdir -p "$art" || fail "cannot create $art"

@@ -32,7 +32,7 @@ import vizlib as V  # noqa: E402
 import numpy as np  # noqa: E402
 
 DIR_NAMES = ["+x", "-x", "+y", "-y", "+z", "-z"]
-DUMP = os.path.join(V.REPO, "build", "bin", "task_graph_dump")
+DUMP = os.path.join(V.BUILD_DIR, "bin", "task_graph_dump")
 
 
 def axis_dir(d):

@@ -35,7 +35,8 @@ while [ $# -gt 0 ]; do
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
-jar=$repo/build/java/ur5e_msgs.jar
+b=${BUILD:-build}; case "$b" in /*) ;; *) b=$repo/$b ;; esac   # the Makefile exports BUILD
+jar=$b/java/ur5e_msgs.jar
 [ -f "$jar" ] || die "$jar missing: run make msgs"
 [ -x /usr/bin/lcm-spy ] || die "/usr/bin/lcm-spy missing: make deps (liblcm-java)"
 [ -f /usr/share/java/jchart2d.jar ] || die "/usr/share/java/jchart2d.jar missing (lcm-spy's charts): make deps (libjchart2d-java)"

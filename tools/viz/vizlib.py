@@ -15,8 +15,11 @@ import sys
 import numpy as np
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-GEN_PYTHON = os.path.join(REPO, "build", "gen", "python")
-LIBKIN_SO = os.path.join(REPO, "build", "lib", "libkin_viz.so")
+# The build directory: $BUILD as the Makefile exports it (build-san under
+# SAN=1), relative to the repository unless absolute; build/ by default.
+BUILD_DIR = os.path.join(REPO, os.environ.get("BUILD") or "build")
+GEN_PYTHON = os.path.join(BUILD_DIR, "gen", "python")
+LIBKIN_SO = os.path.join(BUILD_DIR, "lib", "libkin_viz.so")
 if GEN_PYTHON not in sys.path:
     sys.path.insert(0, GEN_PYTHON)
 
