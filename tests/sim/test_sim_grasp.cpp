@@ -48,25 +48,53 @@ static void slip_hook(Driver &d, void *vp)
     }
 }
 
+// The L piece both carry cases hold: on the table far enough from the base
+// that the carried piece clears the shoulder, grasped from above across its
+// cell (1,0,0), closing along y over 0.0295 m; the slip hook installed.
+struct OneCellGrip {
+    static constexpr double approach = 0.08;   // pre-grasp height above the grasp [m]
+    const Eigen::Vector3d start{-0.18, -0.45, 0.015};
+    scene::Scene sc;
+    sim::WorldParams wp;
+    sim::World w;
+    Driver d;
+    SlipCtx slip;
+    OneCellGrip()
+        : sc(scene_with_home('L', start, start + Eigen::Vector3d(0.03, 0, approach))), w(sc, wp, 0.06), d(w)
+    {
+        d.on_tick = slip_hook;
+        d.ctx = &slip;
+    }
+    // Let the piece settle; its grasped cell's measured centre (shrunk
+    // geoms rest 0.25 mm low).
+    Eigen::Vector3d settle()
+    {
+        d.hold(0.3);
+        return w.piece_pose(0) * Eigen::Vector3d(0.03, 0, 0);
+    }
+    // Start measuring slip from the piece's present place in the grip.
+    void start_slip()
+    {
+        slip.T_tcp_piece0 = w.tcp_pose().inverse() * w.piece_pose(0);
+        slip.T_pad_piece0 = w.pad_pose(0).inverse() * w.piece_pose(0);
+        slip.max_pos_m = slip.max_rot_rad = slip.max_tcp_pos_m = slip.max_tcp_rot_rad = 0;
+        slip.active = true;
+    }
+};
+
 static void lift_and_carry_case()
 {
     tap_begin("a squeezed piece is lifted 0.1 m and carried 0.3 m slipping < 1 mm, placed, released");
-    // L piece; grasp across its cell (1,0,0), closing along y over 0.0295 m.
-    // Far enough from the base that the carried piece clears the shoulder.
-    const Eigen::Vector3d start(-0.18, -0.45, 0.015);
+    OneCellGrip f;
+    const Eigen::Vector3d &start = f.start;
+    const double approach = f.approach;
+    const scene::Scene &sc = f.sc;
+    const sim::WorldParams &wp = f.wp;
+    sim::World &w = f.w;
+    Driver &d = f.d;
+    SlipCtx &slip = f.slip;
     const Eigen::Vector3d carry(0.3, 0, 0);
-    const Eigen::Vector3d grasp = start + Eigen::Vector3d(0.03, 0, 0);
-    const double approach = 0.08;
-    scene::Scene sc = scene_with_home('L', start, grasp + Eigen::Vector3d(0, 0, approach));
-    sim::WorldParams wp;
-    sim::World w(sc, wp, 0.06);
-    Driver d(w);
-    SlipCtx slip;
-    d.on_tick = slip_hook;
-    d.ctx = &slip;
-    // The piece's measured centre height (shrunk geoms rest 0.25 mm low).
-    d.hold(0.3);
-    const Eigen::Vector3d grasp_meas = w.piece_pose(0) * Eigen::Vector3d(0.03, 0, 0);
+    const Eigen::Vector3d grasp_meas = f.settle();
     const Eigen::Isometry3d T_pre = grasp_pose(grasp_meas + Eigen::Vector3d(0, 0, approach));
     const double tcp_err0 = (w.tcp_pose().translation() - T_pre.translation()).norm();
     CHECK(tcp_err0 < 2e-3, "TCP starts %.3g m from the pre-grasp pose", tcp_err0);
@@ -81,9 +109,7 @@ static void lift_and_carry_case()
     CHECK(std::fabs(g.width_m - expected_width) < 2e-4, "grip width %.5f m, the piece is %.5f m", g.width_m,
           expected_width);
     CHECK(std::fabs(g.force_n - wp.finger_force_n) < 0.2 * wp.finger_force_n, "grip force %.2f N", g.force_n);
-    slip.T_tcp_piece0 = w.tcp_pose().inverse() * w.piece_pose(0);
-    slip.T_pad_piece0 = w.pad_pose(0).inverse() * w.piece_pose(0);
-    slip.active = true;
+    f.start_slip();
 
     const Eigen::Isometry3d T_g = grasp_pose(grasp_meas);
     const Eigen::Vector3d up = grasp_meas + Eigen::Vector3d(0, 0, 0.1);
@@ -205,19 +231,12 @@ static void pad_rotation_case()
 static void wrist_turn_case()
 {
     tap_begin("a piece held by one cell stays in the grip while the wrist turns at 2.8 rad/s");
-    const Eigen::Vector3d start(-0.18, -0.45, 0.015);
-    const Eigen::Vector3d grasp = start + Eigen::Vector3d(0.03, 0, 0);
-    const double approach = 0.08;
-    scene::Scene sc = scene_with_home('L', start, grasp + Eigen::Vector3d(0, 0, approach));
-    sim::WorldParams wp;
-    sim::World w(sc, wp, 0.06);
-    Driver d(w);
-    SlipCtx slip;
-    d.on_tick = slip_hook;
-    d.ctx = &slip;
-    d.hold(0.3);
-    const Eigen::Vector3d grasp_meas = w.piece_pose(0) * Eigen::Vector3d(0.03, 0, 0);
-    d.line(grasp_pose(grasp_meas + Eigen::Vector3d(0, 0, approach)), grasp_meas, 1.6);
+    OneCellGrip f;
+    sim::World &w = f.w;
+    Driver &d = f.d;
+    const SlipCtx &slip = f.slip;
+    const Eigen::Vector3d grasp_meas = f.settle();
+    d.line(grasp_pose(grasp_meas + Eigen::Vector3d(0, 0, f.approach)), grasp_meas, 1.6);
     d.hold(0.1);
     w.set_gripper_setpoint(0.0, 0.0, 0.0, 0.0);
     d.hold(0.8);
@@ -225,10 +244,7 @@ static void wrist_turn_case()
     d.line(grasp_pose(grasp_meas), up, 1.5);
     d.hold(0.2);
     CHECK(w.gripper().held_piece == 0, "piece not held after the lift");
-    slip.T_tcp_piece0 = w.tcp_pose().inverse() * w.piece_pose(0);
-    slip.T_pad_piece0 = w.pad_pose(0).inverse() * w.piece_pose(0);
-    slip.max_tcp_pos_m = slip.max_pos_m = 0;
-    slip.active = true;
+    f.start_slip();
     // Trapezoid in each direction: 2.8 rad/s, 8 rad/s^2, 1.2 rad (joints 4 and 6 together).
     const double vmax = 2.8, acc = 8.0, D = 1.2, ta = vmax / acc, T = D / vmax + ta;
     double q0[UR5E_DOF];
