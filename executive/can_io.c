@@ -2,8 +2,10 @@
 #include "can_io.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <poll.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
@@ -24,6 +26,34 @@ int64_t can_io_now_ns(void)
     return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
 }
 
+/* "fd:N": an inherited, already connected datagram socket that carries
+ * whole CAN_MTU frames (one end of a socketpair; tools/dev/replay_local.py).
+ * A development link between exactly two programs, not a CAN bus: nothing
+ * else hears it. */
+static int adopt_fd(can_io_t *io, const char *num)
+{
+    char *end = NULL;
+    errno = 0;
+    long fd = strtol(num, &end, 10);
+    if (errno != 0 || end == num || *end != '\0' || fd < 0 || fd > INT_MAX) {
+        fprintf(stderr, "executive: --can fd:%s: expected a file descriptor number\n", num);
+        return -1;
+    }
+    int type = 0;
+    socklen_t len = sizeof type;
+    if (getsockopt((int)fd, SOL_SOCKET, SO_TYPE, &type, &len) < 0) {
+        fprintf(stderr, "executive: --can fd:%ld: not a socket: %s\n", fd, strerror(errno));
+        return -1;
+    }
+    if (type != SOCK_SEQPACKET && type != SOCK_DGRAM) {
+        fprintf(stderr, "executive: --can fd:%ld: socket type %d keeps no frame boundaries (need SOCK_SEQPACKET)\n",
+                fd, type);
+        return -1;
+    }
+    io->fd = (int)fd;
+    return 0;
+}
+
 int can_io_open(can_io_t *io, const char *ifname)
 {
     memset(io, 0, sizeof *io);
@@ -33,6 +63,7 @@ int can_io_open(can_io_t *io, const char *ifname)
         return -1;
     }
     strcpy(io->ifname, ifname);
+    if (strncmp(ifname, "fd:", 3) == 0) return adopt_fd(io, ifname + 3);
     int fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
     if (fd < 0) {
         fprintf(stderr, "executive: socket(PF_CAN, SOCK_RAW, CAN_RAW): %s\n", strerror(errno));
@@ -187,6 +218,10 @@ int can_io_poll(can_io_t *io, int timeout_ms)
         if (n < 0) {
             if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return processed;
             fprintf(stderr, "executive: recvmsg CAN socket %s: %s\n", io->ifname, strerror(errno));
+            return -1;
+        }
+        if (n == 0) {   /* a CAN socket never reads 0 bytes; an fd: link does when the peer closed it */
+            fprintf(stderr, "executive: recvmsg %s: the other end closed the link\n", io->ifname);
             return -1;
         }
         io->rx_frames++;

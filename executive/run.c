@@ -215,7 +215,14 @@ int run_executive(const run_options_t *opt)
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
-    if (sigaction(SIGINT, &sa, NULL) != 0 || sigaction(SIGTERM, &sa, NULL) != 0) {
+    /* SIGPIPE ignored: a write to an fd: link whose peer has left fails with
+     * EPIPE (reported, then the usual bus-loss path) instead of killing us. */
+    struct sigaction ign;
+    memset(&ign, 0, sizeof ign);
+    ign.sa_handler = SIG_IGN;
+    sigemptyset(&ign.sa_mask);
+    if (sigaction(SIGINT, &sa, NULL) != 0 || sigaction(SIGTERM, &sa, NULL) != 0 ||
+        sigaction(SIGPIPE, &ign, NULL) != 0) {
         fprintf(stderr, "executive: sigaction: %s\n", strerror(errno));
         lcm_io_close(&g_lcm);
         can_io_close(&g_can);

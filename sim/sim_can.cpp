@@ -11,7 +11,9 @@
 
 #include <linux/can/raw.h>
 
+#include <climits>
 #include <cstdio>
+#include <cstdlib>
 
 #ifndef SO_RXQ_OVFL
 #define SO_RXQ_OVFL 40
@@ -34,6 +36,26 @@ void CanSocket::close()
 std::string CanSocket::open(const std::string &ifname, int rcvbuf_bytes)
 {
     ifname_ = ifname;
+    // "fd:N": an inherited, connected SOCK_SEQPACKET socket carrying whole
+    // CAN_MTU frames (one end of a socketpair; tools/dev/replay_local.py). A
+    // development link between two programs, not a bus.
+    if (ifname.compare(0, 3, "fd:") == 0) {
+        const std::string num = ifname.substr(3);
+        char *end = nullptr;
+        errno = 0;
+        const long fd = std::strtol(num.c_str(), &end, 10);
+        if (errno != 0 || num.empty() || *end != '\0' || fd < 0 || fd > INT_MAX)
+            return "--can " + ifname + ": expected fd:N with N a file descriptor number";
+        int type = 0;
+        socklen_t len = sizeof type;
+        if (getsockopt((int)fd, SOL_SOCKET, SO_TYPE, &type, &len) < 0) return syserr("--can " + ifname + ": getsockopt(SO_TYPE)");
+        if (type != SOCK_SEQPACKET && type != SOCK_DGRAM)
+            return "--can " + ifname + ": socket type " + std::to_string(type) + " keeps no frame boundaries (need SOCK_SEQPACKET)";
+        len = sizeof rcvbuf_;
+        if (getsockopt((int)fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf_, &len) < 0) return syserr("getsockopt(SO_RCVBUF)");
+        fd_ = (int)fd;
+        return "";
+    }
     if (ifname.empty() || ifname.size() >= IFNAMSIZ) return "--can " + ifname + ": interface name empty or too long";
     fd_ = socket(PF_CAN, SOCK_RAW, CAN_RAW);
     if (fd_ < 0) return syserr("socket(PF_CAN, SOCK_RAW, CAN_RAW)");
@@ -98,6 +120,10 @@ int CanSocket::recv(struct can_frame *f, std::string *err)
             if (errno == EAGAIN || errno == EWOULDBLOCK) return 0;
             if (errno == EINTR) return 0;
             if (err) *err = syserr("recvmsg(" + ifname_ + ")");
+            return -1;
+        }
+        if (n == 0) {   // a CAN socket never reads 0 bytes; an fd: link does when the peer closed it
+            if (err) *err = "recvmsg(" + ifname_ + "): the other end closed the link";
             return -1;
         }
         for (struct cmsghdr *c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c))

@@ -270,7 +270,14 @@ int main(int argc, char **argv)
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
     sa.sa_flags = 0;  // no SA_RESTART: a signal interrupts the wait
-    if (sigaction(SIGINT, &sa, nullptr) != 0 || sigaction(SIGTERM, &sa, nullptr) != 0) {
+    // SIGPIPE ignored: a write to an fd: link whose peer has left fails with
+    // EPIPE (reported) instead of killing the sim before its report.
+    struct sigaction ign;
+    memset(&ign, 0, sizeof ign);
+    ign.sa_handler = SIG_IGN;
+    sigemptyset(&ign.sa_mask);
+    if (sigaction(SIGINT, &sa, nullptr) != 0 || sigaction(SIGTERM, &sa, nullptr) != 0 ||
+        sigaction(SIGPIPE, &ign, nullptr) != 0) {
         perror("sim: sigaction");
         return EXIT_RUNTIME;
     }
@@ -388,7 +395,9 @@ int main(int argc, char **argv)
                 runtime_error = std::string("ppoll(") + o.can + "): " + strerror(errno);
                 break;
             }
-            if (pr > 0 && (pfd.revents & (POLLERR | POLLHUP | POLLNVAL))) {
+            // A hang-up (fd: link, the peer left) is read as end of file below,
+            // after the frames still queued (the executive's last heartbeat).
+            if (pr > 0 && (pfd.revents & (POLLERR | POLLNVAL))) {
                 runtime_error = "CAN socket on " + o.can + ": error or hang-up (revents " + std::to_string(pfd.revents) + ")";
                 break;
             }
@@ -403,7 +412,9 @@ int main(int argc, char **argv)
                 nd.on_frame(f, t, sock);
                 nd.poll(t, sock);
             }
-            if (rr < 0) {
+            // An fd: link closes when the executive leaves; after it announced
+            // the end of the plan that is the normal end, not an error.
+            if (rr < 0 && !(o.exit_at_end && nd.end_of_plan())) {
                 runtime_error = err;
                 break;
             }

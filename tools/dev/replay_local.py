@@ -1,0 +1,115 @@
+#!/usr/bin/env python3
+"""Development replay: the real sim and the real executive, in lockstep, joined
+by a socketpair instead of a CAN bus.
+
+    python3 tools/dev/replay_local.py SCENE PLAN [--out DIR] [--lcm-log] [--rate HZ]
+
+Why: on a host without vcan the only bus is the TCG VM, where a formation
+takes minutes; natively the same lockstep replay takes seconds, which is what
+diagnosing a placement needs. Both programs run their normal code, with
+`--can fd:N` (an inherited SOCK_SEQPACKET socket that carries whole CAN_MTU
+frames) in place of an interface. This is NOT the hardware-in-the-loop test:
+nothing else hears the link (no candump, no third node, no bus timing). The
+tests and `make hil` use a real vcan interface.
+
+--lcm-log records every LCM channel with Debian's lcm-logger into OUT/lcm.log;
+everything then runs in a private network namespace (unshare -n, loopback
+multicast, ttl=0) so no LCM traffic leaves the machine.
+
+Writes OUT/report.json, OUT/sim.log, OUT/executive.log, OUT/status. Exit
+status: the executive's if nonzero, else the sim's.
+"""
+import argparse
+import os
+import socket
+import subprocess
+import sys
+import time
+
+LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def netns_setup():
+    for cmd in (["ip", "link", "set", "lo", "up"], ["ip", "link", "set", "lo", "multicast", "on"],
+                ["ip", "route", "add", "224.0.0.0/4", "dev", "lo"]):
+        subprocess.run(cmd, check=True)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("scene")
+    ap.add_argument("plan")
+    ap.add_argument("--out", default=None, help="output directory (default build/dev/<plan>)")
+    ap.add_argument("--lcm-log", action="store_true", help="record LCM into OUT/lcm.log (private netns)")
+    ap.add_argument("--rate", type=int, default=500, help="executive rate [Hz] (default 500)")
+    ap.add_argument("--sim-arg", action="append", default=[], help="extra sim argument (repeatable)")
+    ap.add_argument("--exec-arg", action="append", default=[], help="extra executive argument (repeatable)")
+    ap.add_argument("--in-netns", action="store_true", help=argparse.SUPPRESS)
+    a = ap.parse_args()
+
+    if a.lcm_log and not a.in_netns:
+        # Re-run ourselves in a private network namespace.
+        argv = [sys.executable, os.path.abspath(__file__), "--in-netns"] + sys.argv[1:]
+        return subprocess.call(["unshare", "-n", "--"] + argv)
+    if a.in_netns:
+        netns_setup()
+
+    build = os.environ.get("BUILD", "build")
+    bindir = os.path.join(REPO, build, "bin") if not os.path.isabs(build) else os.path.join(build, "bin")
+    out = a.out or os.path.join(REPO, build, "dev", os.path.splitext(os.path.basename(a.plan))[0])
+    os.makedirs(out, exist_ok=True)
+    for f in ("report.json", "status", "lcm.log"):
+        try:
+            os.unlink(os.path.join(out, f))
+        except FileNotFoundError:
+            pass
+
+    # SEQPACKET keeps frame boundaries and, unlike a bus, applies flow control.
+    s_sim, s_exec = socket.socketpair(socket.AF_UNIX, socket.SOCK_SEQPACKET)
+    for s in (s_sim, s_exec):
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_SNDBUF, 1 << 20)
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
+
+    rec = None
+    if a.lcm_log:
+        rec = subprocess.Popen(["/usr/bin/lcm-logger", "-q", "-f", "--lcm-url=" + LCM_URL,
+                                os.path.join(out, "lcm.log")],
+                               stdout=subprocess.DEVNULL, stderr=open(os.path.join(out, "lcm-logger.log"), "w"))
+        time.sleep(0.3)
+    sim_cmd = [os.path.join(bindir, "sim"), a.scene, "--can", "fd:%d" % s_sim.fileno(), "--lockstep",
+               "--rate", str(a.rate), "--report", os.path.join(out, "report.json")]
+    if a.lcm_log:
+        sim_cmd += ["--lcm", LCM_URL]
+    sim_cmd += a.sim_arg
+    exec_cmd = [os.path.join(bindir, "executive"), "--can", "fd:%d" % s_exec.fileno(), a.plan, "--lockstep",
+                "--rate", str(a.rate), "--realtime-priority", "off",
+                "--recorder", os.path.join(out, "flight-recorder.txt")]
+    exec_cmd += ["--lcm", LCM_URL] if a.lcm_log else ["--no-lcm"]
+    exec_cmd += a.exec_arg
+    t0 = time.monotonic()
+    with open(os.path.join(out, "sim.log"), "w") as sim_log:
+        sim = subprocess.Popen(sim_cmd, stdout=sim_log, stderr=subprocess.STDOUT, pass_fds=(s_sim.fileno(),))
+    s_sim.close()
+    # The executive waits for the nodes' heartbeats itself.
+    with open(os.path.join(out, "executive.log"), "w") as exec_log:
+        ex = subprocess.Popen(exec_cmd, stdout=exec_log, stderr=subprocess.STDOUT, pass_fds=(s_exec.fileno(),))
+    s_exec.close()
+    exec_rc = ex.wait()
+    try:
+        sim_rc = sim.wait(timeout=5)  # the sim ends by itself at the end of the plan
+    except subprocess.TimeoutExpired:
+        sim.send_signal(2)
+        sim_rc = sim.wait(timeout=10)
+    if rec:
+        rec.send_signal(2)
+        rec.wait(timeout=10)
+    wall = time.monotonic() - t0
+    with open(os.path.join(out, "status"), "w") as f:
+        f.write("executive=%d\nsim=%d\nwall_s=%.1f\n" % (exec_rc, sim_rc, wall))
+    print("replay_local: executive %d, sim %d, %.1f s wall; %s" % (exec_rc, sim_rc, wall, out))
+    return exec_rc if exec_rc != 0 else sim_rc
+
+
+if __name__ == "__main__":
+    sys.exit(main())
