@@ -205,7 +205,9 @@ void World::build_static()
     // Names of the fixed robot bodies (ids in the enum above).
     body_names_ = {"base", "link1", "link2", "link3", "link4", "link5", "link6",
                    "palm", "finger_neg_y", "finger_pos_y", "pad_neg_y", "pad_pos_y", "table"};
-    add_box(nullptr, scene_.table.pose, scene_.table.size, ID_TABLE, 0);
+    Eigen::Isometry3d T_table = scene_.table.pose;
+    T_table.translation().z() += 0.5 * params_.piece_shrink_m;   // see WorldParams::piece_shrink_m
+    add_box(nullptr, T_table, scene_.table.size, ID_TABLE, 0);
     for (size_t i = 0; i < scene_.obstacles.size(); i++) {
         body_names_.push_back("obstacle:" + scene_.obstacles[i].name);
         add_box(nullptr, scene_.obstacles[i].pose, scene_.obstacles[i].size, ID_FIRST_OBSTACLE + (int)i, 0);
@@ -399,6 +401,15 @@ void World::build_gripper(double width_m)
     }
 }
 
+// The piece-frame axis (0, 1, 2) closest to world z under rotation R.
+static int vertical_axis(const Eigen::Matrix3d &R)
+{
+    int k = 0;
+    for (int a = 1; a < 3; a++)
+        if (std::fabs(R(2, a)) > std::fabs(R(2, k))) k = a;
+    return k;
+}
+
 void World::build_pieces()
 {
     body_first_piece_ = (int)body_names_.size();
@@ -440,10 +451,13 @@ void World::build_pieces()
         }
         const int id = (int)body_names_.size();
         body_names_.push_back(std::string("piece:") + spec.piece);
+        pc.full_axis = vertical_axis(spec.goal.linear());
+        Eigen::Vector3d size(edge, edge, edge);
+        size[pc.full_axis] = cube;
         for (int c = 0; c < sp->num_cells; c++) {
             Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
             T.translation() = cube * Eigen::Vector3d(sp->cells[c][0], sp->cells[c][1], sp->cells[c][2]) - pc.com_in_piece;
-            add_box(pc.body, T, Eigen::Vector3d(edge, edge, edge), id, 0);
+            add_box(pc.body, T, size, id, 0);
         }
         pieces_.push_back(pc);
     }
@@ -586,6 +600,16 @@ void World::near(dGeomID g1, dGeomID g2)
         return;
     }
     const int n = dCollide(g1, g2, per_pair, &raw_[(size_t)num_raw_].geom, (int)sizeof(RawContact));
+    // A piece on the (raised) table along its full-height axis sinks half the
+    // shrink into it: its nominal height (WorldParams::piece_shrink_m).
+    double table_layer_m = 0;
+    if (t1->body_id == ID_TABLE || t2->body_id == ID_TABLE) {
+        const int other = t1->body_id == ID_TABLE ? t2->body_id : t1->body_id;
+        if (other >= body_first_piece_) {
+            const Piece &pc = pieces_[(size_t)(other - body_first_piece_)];
+            if (vertical_axis(body_pose(pc.body).linear()) == pc.full_axis) table_layer_m = 0.5 * params_.piece_shrink_m;
+        }
+    }
     for (int k = 0; k < n; k++) {
         RawContact &c = raw_[(size_t)(num_raw_ + k)];
         c.b1 = b1;
@@ -596,6 +620,10 @@ void World::near(dGeomID g1, dGeomID g2)
             std::swap(c.b1, c.b2);
             std::swap(c.geom.g1, c.geom.g2);
             for (int a = 0; a < 3; a++) c.geom.normal[a] = -c.geom.normal[a];
+        }
+        if (table_layer_m > 0) {
+            c.geom.depth -= table_layer_m;
+            if (c.geom.depth <= 0) c.keep = 0;
         }
     }
     num_raw_ += n;
@@ -647,15 +675,61 @@ void World::merge_and_create_contacts()
         ct.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
         ct.surface.mu = params_.contact_mu;
         ct.surface.soft_erp = params_.contact_soft_erp;
-        ct.surface.soft_cfm = params_.contact_soft_cfm;
+        const GeomTag *t1 = static_cast<const GeomTag *>(dGeomGetData(c.geom.g1));
+        const GeomTag *t2 = static_cast<const GeomTag *>(dGeomGetData(c.geom.g2));
+        const bool pad = t1->body_id == ID_PAD0 || t1->body_id == ID_PAD1 || t2->body_id == ID_PAD0 ||
+                         t2->body_id == ID_PAD1;
+        ct.surface.soft_cfm = pad ? params_.pad_contact_soft_cfm : params_.contact_soft_cfm;
         ct.surface.bounce = 0;
         ct.geom = c.geom;
+        if (pad && anchor_.piece >= 0) {
+            const bool pad_is_1 = t1->body_id == ID_PAD0 || t1->body_id == ID_PAD1;
+            const int side = (pad_is_1 ? t1->body_id : t2->body_id) - ID_PAD0;
+            const int other = pad_is_1 ? t2->body_id : t1->body_id;
+            if (other == body_first_piece_ + anchor_.piece && anchor_.valid[(size_t)side]) {
+                const Eigen::Vector3d p(c.geom.pos[0], c.geom.pos[1], c.geom.pos[2]);
+                const Eigen::Vector3d n(c.geom.normal[0], c.geom.normal[1], c.geom.normal[2]);
+                Eigen::Vector3d e = anchor_.M_anchor[(size_t)side] * p - p;   // where the piece point should go
+                e -= e.dot(n) * n;                                             // friction acts tangentially
+                const double en = e.norm();
+                if (en > params_.grip_anchor_slip_m) {
+                    anchor_.slipped[(size_t)side] = true;
+                } else if (en > 1e-12) {
+                    const double v = std::min(params_.grip_anchor_rate_1_s * en, params_.grip_anchor_vel_max_m_s);
+                    ct.surface.mode |= dContactFDir1 | dContactMotion1;
+                    for (int a = 0; a < 3; a++) ct.fdir1[a] = e[a] / en;
+                    // motion1 is body 1's surface velocity relative to body 2's along fdir1.
+                    ct.surface.motion1 = pad_is_1 ? -v : v;
+                }
+            }
+        }
         dJointID j = dJointCreateContact(world_, contact_group_, &ct);
         dJointAttach(j, c.b1, c.b2);
         stats_.contacts_made++;
-        const GeomTag *t1 = static_cast<const GeomTag *>(dGeomGetData(c.geom.g1));
-        const GeomTag *t2 = static_cast<const GeomTag *>(dGeomGetData(c.geom.g2));
         monitor_.touch(t1->body_id, t2->body_id, c.geom.depth);
+    }
+}
+
+void World::update_anchors()
+{
+    const int held = params_.grip_anchor ? grip_.held_piece : -1;
+    if (held != anchor_.piece) {
+        anchor_.piece = held;
+        anchor_.valid = {{false, false}};
+        anchor_.slipped = {{false, false}};
+    }
+    if (held < 0) return;
+    const Eigen::Isometry3d T_piece = body_pose(pieces_[(size_t)held].body);
+    const Eigen::Isometry3d T_piece_inv = T_piece.inverse();
+    for (size_t s = 0; s < 2; s++) {
+        const Eigen::Isometry3d T_pad = body_pose(pad_body_[s]);
+        if (!anchor_.valid[s] || anchor_.slipped[s]) {
+            if (anchor_.slipped[s]) stats_.grip_anchor_slips++;
+            anchor_.T_pad_piece[s] = T_pad.inverse() * T_piece;
+            anchor_.valid[s] = true;
+            anchor_.slipped[s] = false;
+        }
+        anchor_.M_anchor[s] = T_pad * anchor_.T_pad_piece[s] * T_piece_inv;
     }
 }
 
@@ -674,6 +748,7 @@ void World::step()
     apply_controls();
     if (wrist_) update_wrist();
     monitor_.begin_step(time_s_ + params_.step_s);
+    update_anchors();
     collide();
     dWorldStep(world_, params_.step_s);
     dJointGroupEmpty(contact_group_);

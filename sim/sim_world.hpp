@@ -41,6 +41,27 @@ struct WorldParams {
     double contact_mu = 1.0;           // Coulomb friction coefficient (dContactApprox1) [-]
     double contact_soft_erp = 0.2;     // contact ERP [-]
     double contact_soft_cfm = 1e-5;    // contact CFM [-]
+    // Finger pad contacts are softer (a rubber pad): with the stiff CFM a piece
+    // held off its centre of mass crept ~2 deg/s about the approach axis while
+    // the base and the wrist turned together (contact points coming and going
+    // each step); 1e-4 holds it to 0.001 deg. About 10 um of pad compression
+    // at the nominal squeeze. [-]
+    double pad_contact_soft_cfm = 1e-4;
+    // Static friction at the position level in the grip ("friction anchors",
+    // as in PhysX or Bullet): while a piece is held, each pad contact's
+    // friction rows ask for a small relative surface velocity (ODE's
+    // dContactMotion1) that takes the piece back to where it sat on that pad
+    // when the grip closed. ODE's friction acts on velocities only, and
+    // first-order integration of two bodies turning together lets the piece
+    // walk in the grip (0.3 deg over a 2 rad swing of the arm, 1.3 deg in
+    // formation 4's carry of P, proportional to the step). The forces are
+    // still the contacts' and bounded by mu times the normal force: a grip
+    // that is overloaded slips, and beyond grip_anchor_slip_m the anchor
+    // moves to the new place (counted in WorldStats::grip_anchor_slips).
+    bool grip_anchor = true;
+    double grip_anchor_rate_1_s = 50.0;      // correction rate: relative speed = rate x offset [1/s]
+    double grip_anchor_vel_max_m_s = 0.01;   // ... at most this [m/s]
+    double grip_anchor_slip_m = 0.5e-3;      // offsets beyond this are a slip: re-anchor [m]
     int contacts_per_pair = 4;         // contact points per geom pair (2 lets parts rock)
     double merge_dist_m = 1e-5;        // contacts of one body pair closer than this ... [m]
     double merge_cos = 0.9999;         // ... with normals this parallel are one contact [-]
@@ -48,7 +69,19 @@ struct WorldParams {
     double surface_layer_m = 0.0;      // dWorldSetContactSurfaceLayer [m] (0 as in the notes)
     // --- pieces ---
     double piece_density_kg_m3 = 700.0;// wood
-    double piece_shrink_m = 0.5e-3;    // each cell geom is this much shorter than the cell edge [m]
+    // Cell geoms are piece_shrink_m shorter than the cell edge sideways, so
+    // that neighbours touch without interpenetrating (a gap of
+    // piece_shrink_m), and full height along the piece axis that is vertical
+    // at its goal, so that stacks at the goal keep their nominal heights.
+    // The table's collision box is piece_shrink_m / 2 higher than the
+    // scene's, and a piece resting on it on a full-height axis gets that
+    // much contact surface layer: every piece rests on the table at its
+    // nominal height in any orientation. (Uniformly shrunk cells sat 0.25
+    // mm low on the table and 0.5 mm low per layer: a side grasp turned the
+    // 0.25 mm into a sideways error at the goal, a piece resting on the
+    // table and on another piece tilted ~1 deg, and either closed the gap to
+    // a neighbour and pushed it.) [m]
+    double piece_shrink_m = 0.5e-3;
     // Resting pieces are put to sleep (ODE auto-disable) so that they cost
     // nothing; a contact from any awake body wakes them in the same step.
     bool piece_auto_disable = true;
@@ -121,6 +154,7 @@ struct WorldStats {
     long contacts_made = 0;      // contact joints created, all steps
     long contacts_merged = 0;    // duplicate contacts removed by merging, all steps
     long contacts_dropped = 0;   // contacts beyond contact_capacity, all steps
+    long grip_anchor_slips = 0;  // held piece slipped beyond grip_anchor_slip_m on a pad (re-anchored)
     long ode_messages = 0;       // ODE dMessage/dDebug calls (e.g. "LCP internal error")
     double step_wall_s = 0;      // wall-clock time spent inside step() [s]
     double step_cpu_s = 0;       // CPU time of the calling thread inside step() [s]
@@ -198,6 +232,7 @@ private:
         dBodyID body = nullptr;
         Eigen::Vector3d com_in_piece = Eigen::Vector3d::Zero();  // COM in the piece frame [m]
         double mass_kg = 0;
+        int full_axis = 2;   // piece-frame axis the cells are full height along (vertical at the goal)
     };
     struct RawContact {
         dContactGeom geom;  // as returned by dCollide
@@ -261,6 +296,17 @@ private:
     bool centre_offset_prev_valid_ = false;  // false until one step has set it
     Eigen::Isometry3d T_flange_tcp_ = Eigen::Isometry3d::Identity();
     double grip_width_cmd_m_ = 0, grip_rot_cmd_rad_ = 0, grip_rot_rate_cmd_ = 0, grip_force_cmd_n_ = 0;
+
+    // Friction anchors of the held piece on each pad (WorldParams::grip_anchor).
+    struct GripAnchor {
+        int piece = -1;                                 // pieces_ index anchored, -1 = none
+        std::array<bool, 2> valid{{false, false}};      // per pad side
+        std::array<bool, 2> slipped{{false, false}};    // an offset beyond grip_anchor_slip_m last step
+        std::array<Eigen::Isometry3d, 2> T_pad_piece;   // piece body in the pad body frame when anchored
+        std::array<Eigen::Isometry3d, 2> M_anchor;      // this step: maps a piece point to where the anchor wants it
+    };
+    GripAnchor anchor_;
+    void update_anchors();
 
     std::vector<Piece> pieces_;
     int body_first_piece_ = 0;       // monitor body id of pieces_[0]

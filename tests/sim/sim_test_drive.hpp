@@ -100,4 +100,8 @@ inline Eigen::Isometry3d grasp_pose(const Eigen::Vector3d &p)
 // orientation (no long joint move needed); goal 0.1 m along y.
 scene::Scene scene_with_home(char piece, const Eigen::Vector3d &start, const Eigen::Vector3d &pre_tcp);
 
+// Joints that put the TCP at T_world_tcp (elbow up, wrist down; the robot
+// base at the world origin as in make_scene). false when unreachable.
+bool ik_tcp(const scene::Scene &sc, const Eigen::Isometry3d &T_world_tcp, double q[UR5E_DOF]);
+
 }  // namespace simtest

@@ -65,8 +65,7 @@ struct OneCellGrip {
         d.on_tick = slip_hook;
         d.ctx = &slip;
     }
-    // Let the piece settle; its grasped cell's measured centre (shrunk
-    // geoms rest 0.25 mm low).
+    // Let the piece settle; its grasped cell's measured centre.
     Eigen::Vector3d settle()
     {
         d.hold(0.3);
@@ -139,10 +138,10 @@ static void lift_and_carry_case()
     // Placed where the hand put it: start moved by 0.3 m along y.
     const Eigen::Isometry3d Tf = w.piece_pose(0);
     Eigen::Isometry3d T_expect = sc.pieces[0].start;
-    T_expect.translation() += carry + Eigen::Vector3d(0, 0, -0.5 * wp.piece_shrink_m);
+    T_expect.translation() += carry;
     const double place_err = (Tf.translation() - T_expect.translation()).norm();
     const double place_rot = Eigen::AngleAxisd(T_expect.linear().transpose() * Tf.linear()).angle();
-    CHECK(place_err < 1e-3, "placed %.3g m from the expected pose", place_err);
+    CHECK(place_err < 0.1e-3, "placed %.3g m from the expected pose", place_err);
     CHECK(place_rot < 0.5 * M_PI / 180, "placed rotated by %.3g rad", place_rot);
     CHECK(w.gripper().held_piece < 0, "still held after opening");
     w.monitor().finish();
@@ -279,10 +278,130 @@ static void wrist_turn_case()
     tap_end();
 }
 
+// A piece held off its centre of mass with in-hand pose X (piece in the TCP
+// frame, as a planner's grasp), set on the table so that the TCP is at
+// tcp_z, grasped from above, lifted 0.15 m, then the arm swings along the
+// joint direction dir (trapezoid: 2.83 rad/s, 8 rad/s^2, `dist` rad).
+// Returns the piece's largest position and rotation change relative to the
+// TCP during the swing. Formation plans held pieces like this and walked
+// them 1-2.4 deg in the grip before the pad compliance and the friction
+// anchors (WorldParams::pad_contact_soft_cfm, grip_anchor).
+struct SwingResult {
+    double pos_m = 1, rot_rad = 1;
+    bool held = false;
+};
+static SwingResult held_swing(char piece, const Eigen::Isometry3d &X, double tcp_z, const double dir[UR5E_DOF],
+                              double dist, const sim::WorldParams &wp)
+{
+    SwingResult res;
+    const Eigen::Vector3d ptcp(-0.18, -0.45, tcp_z);
+    const Eigen::Isometry3d Tp = grasp_pose(ptcp) * X;
+    const Eigen::Vector3d ypr = Tp.linear().eulerAngles(2, 1, 0);
+    const double s[3] = {Tp.translation().x(), Tp.translation().y(), Tp.translation().z()};
+    const double rpy[3] = {ypr[2], ypr[1], ypr[0]};
+    const double g[3] = {s[0], s[1] + 0.2, s[2]};
+    scene::Scene sc = simtest::make_scene(simtest::piece_yaml_rpy(piece, s, rpy, g, rpy));
+    double q_home[UR5E_DOF];
+    if (!simtest::ik_tcp(sc, grasp_pose(ptcp + Eigen::Vector3d(0, 0, 0.08)), q_home)) return res;
+    for (int i = 0; i < UR5E_DOF; i++) sc.home[i] = q_home[i];
+    sim::World w(sc, wp, 0.06);
+    Driver d(w);
+    d.hold(0.3);
+    const Eigen::Vector3d gm = (w.piece_pose(0) * X.inverse()).translation();
+    d.line(grasp_pose(gm + Eigen::Vector3d(0, 0, 0.08)), gm, 1.6);
+    d.hold(0.1);
+    w.set_gripper_setpoint(0.0, 0.0, 0.0, 0.0);
+    d.hold(0.8);
+    d.line(grasp_pose(gm), gm + Eigen::Vector3d(0, 0, 0.15), 1.5);
+    d.hold(0.2);
+    if (w.gripper().held_piece != 0 || d.ik_failed) return res;
+    const Eigen::Isometry3d X0 = w.tcp_pose().inverse() * w.piece_pose(0);
+    const double vmax = 2.83, acc = 8.0, ta = vmax / acc, T = dist / vmax + ta;
+    double q0[UR5E_DOF];
+    for (int i = 0; i < UR5E_DOF; i++) q0[i] = d.q_cmd[i];
+    res.pos_m = res.rot_rad = 0;
+    const int n = (int)std::ceil(T / TICK_S) + 100;
+    for (int k = 1; k <= n; k++) {
+        const double t = k * TICK_S;
+        double sp, v;
+        if (t < ta) { sp = 0.5 * acc * t * t; v = acc * t; }
+        else if (t < T - ta) { sp = 0.5 * acc * ta * ta + vmax * (t - ta); v = vmax; }
+        else if (t < T) { const double r = T - t; sp = dist - 0.5 * acc * r * r; v = acc * r; }
+        else { sp = dist; v = 0; }
+        double q[UR5E_DOF], qd[UR5E_DOF];
+        for (int i = 0; i < UR5E_DOF; i++) {
+            q[i] = q0[i] + dir[i] * sp;
+            qd[i] = dir[i] * v;
+        }
+        d.tick(q, qd);
+        const Eigen::Isometry3d Xt = w.tcp_pose().inverse() * w.piece_pose(0);
+        res.pos_m = std::max(res.pos_m, (Xt.translation() - X0.translation()).norm());
+        res.rot_rad = std::max(res.rot_rad, Eigen::AngleAxisd(X0.linear().transpose() * Xt.linear()).angle());
+    }
+    res.held = w.gripper().held_piece == 0;
+    return res;
+}
+
+static Eigen::Isometry3d in_hand(const double R_rowmajor[9], const Eigen::Vector3d &t)
+{
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 3; c++) X.linear()(r, c) = R_rowmajor[3 * r + c];
+    X.translation() = t;
+    return X;
+}
+
+static void anchor_case()
+{
+    tap_begin("a piece held 22 mm past the fingertips stays put in the grip through a 2 rad swing of the arm");
+    // Formation 4's P (seed 1): grasped by its upper cell, the rest below the tips.
+    const double R[9] = {0, 0, -1, 0, -1, 0, -1, 0, 0};
+    const Eigen::Isometry3d X = in_hand(R, Eigen::Vector3d(-0.005, 0, 0.03));
+    const double dir[UR5E_DOF] = {0.53, -0.45, -0.54, -1.0, 0.04, -0.23};
+    sim::WorldParams wp;
+    const SwingResult with = held_swing('P', X, 0.045, dir, 2.0, wp);
+    wp.grip_anchor = false;
+    const SwingResult without = held_swing('P', X, 0.045, dir, 2.0, wp);
+    CHECK(with.held, "piece dropped during the swing");
+    // largest during the swing (the anchor lags the drift by ~1/50 s); it ends at 0
+    CHECK(with.pos_m < 0.1e-3, "piece moved %.3g m relative to the TCP", with.pos_m);
+    CHECK(with.rot_rad < 0.02 * M_PI / 180, "piece turned %.3g deg relative to the TCP", with.rot_rad * 180 / M_PI);
+    // The effect the anchors remove is real here (measured 0.25 mm / 0.33 deg).
+    CHECK(without.rot_rad > 5 * with.rot_rad + 0.05 * M_PI / 180,
+          "without anchors the piece turned only %.3g deg (the case no longer tests them)", without.rot_rad * 180 / M_PI);
+    printf("# P swing: with anchors %.4f mm / %.4f deg, without %.3f mm / %.3f deg\n", with.pos_m * 1e3,
+           with.rot_rad * 180 / M_PI, without.pos_m * 1e3, without.rot_rad * 180 / M_PI);
+    tap_end();
+}
+
+static void pad_compliance_case()
+{
+    tap_begin("a piece held by one cell, its mass off the closing axis, stays put while base and wrist turn together");
+    // Formation 3's B (seed 1): held by one cell, centre of mass 27 mm along
+    // the pads and 15 mm along the closing axis from the grasp centre.
+    const double R[9] = {0, -1, 0, 1, 0, 0, 0, 0, 1};
+    const Eigen::Isometry3d X = in_hand(R, Eigen::Vector3d(0.035, 0, 0));
+    const double dir[UR5E_DOF] = {0.29, 0, 0, 0, 0, -1.0};
+    sim::WorldParams wp;
+    const SwingResult with = held_swing('B', X, 0.015, dir, 3.4, wp);
+    wp.pad_contact_soft_cfm = wp.contact_soft_cfm;   // pads as stiff as everything else
+    const SwingResult stiff = held_swing('B', X, 0.015, dir, 3.4, wp);
+    CHECK(with.held, "piece dropped during the turn");
+    CHECK(with.pos_m < 0.05e-3, "piece moved %.3g m relative to the TCP", with.pos_m);
+    CHECK(with.rot_rad < 0.02 * M_PI / 180, "piece turned %.3g deg relative to the TCP", with.rot_rad * 180 / M_PI);
+    CHECK(stiff.rot_rad > 0.5 * M_PI / 180, "with stiff pads the piece turned only %.3g deg (the case no longer tests them)",
+          stiff.rot_rad * 180 / M_PI);
+    printf("# B turn: compliant pads %.4f mm / %.4f deg, stiff pads %.3f mm / %.3f deg\n", with.pos_m * 1e3,
+           with.rot_rad * 180 / M_PI, stiff.pos_m * 1e3, stiff.rot_rad * 180 / M_PI);
+    tap_end();
+}
+
 int main()
 {
     lift_and_carry_case();
     pad_rotation_case();
     wrist_turn_case();
+    anchor_case();
+    pad_compliance_case();
     return tap_done();
 }

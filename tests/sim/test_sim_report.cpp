@@ -86,9 +86,9 @@ static void errors_case()
         return;
     }
     const double *starts[3] = {s1, s2, s3}, *srpy[3] = {r1, r2, r3}, *goals[3] = {g1, g2, g3}, *grpy[3] = {q1, q2, q3};
-    // Independent expectation: the piece rests where it started, lowered by
-    // half the cell shrink (its geoms are that much smaller than the cells).
-    const double drop = 0.5 * wp.piece_shrink_m;
+    // Independent expectation: the piece rests where it started (a piece on
+    // the table rests at its nominal height, WorldParams::piece_shrink_m).
+    const double drop = 0.0;
     double worst_pos = 0, worst_rot = 0;
     CHECK(r["pieces"].arr.size() == 3, "%zu pieces in the report", r["pieces"].arr.size());
     for (size_t i = 0; i < 3 && i < r["pieces"].arr.size(); i++) {

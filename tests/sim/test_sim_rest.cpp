@@ -45,10 +45,11 @@ static void drop_case(const char *name, bool auto_disable)
     CHECK(max_dev < 1e-5, "rest pose drifted by %.3g m over 3 s", max_dev);
     CHECK(max_rot < 1e-4, "rest pose rotated by %.3g rad over 3 s", max_rot);
     CHECK(max_v < v_rest, "speed %.3g m/s while at rest", max_v);
-    // Hand-derived rest pose: lying flat (its z axis vertical), the cell
-    // geoms' bottom faces on the table top, i.e. the frame at half a shrunk
-    // cell edge above it.
-    const double z_expect = simtest::TABLE_TOP_Z + 0.5 * (sc.cube - p.piece_shrink_m);
+    // Hand-derived rest pose: lying flat (its z axis vertical, as at its
+    // goal), at its nominal height: the frame half a cell edge above the
+    // table top. (The cells are full height along z, the goal's vertical
+    // axis, and the table contact takes the shrink's half back.)
+    const double z_expect = simtest::TABLE_TOP_Z + 0.5 * sc.cube;
     const double tilt = std::acos(std::min(1.0, std::fabs(T1.linear()(2, 2))));
     CHECK(std::fabs(T1.translation().z() - z_expect) < 2e-5, "rests at z %.6f, expected %.6f", T1.translation().z(),
           z_expect);
