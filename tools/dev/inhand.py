@@ -10,7 +10,8 @@ plan's tcp line) against the plan's grasp (the pick event's part pose seen
 from the grasp configuration): the offset right after the grip closed, the
 largest offset and tilt during the carry, and the offset at release, with the
 sim time of each. Offsets are in the TCP frame: x (finger pad plane), y
-(closing axis), z (approach).
+(closing axis), z (approach); the measured pad rotation since the grip
+closed is part of the expected pose.
 """
 import argparse
 import csv
@@ -52,18 +53,18 @@ def main():
             q_last = s["q"]
         elif s["kind"] == "event" and s["what"] == "pick":
             T_tcp = V.fk(q_last) @ plan.tcp
-            grasp[s["piece"]] = np.linalg.inv(T_tcp) @ plan.parts[(s["piece"], s["k"])]
+            grasp.setdefault(s["piece"], []).append(np.linalg.inv(T_tcp) @ plan.parts[(s["piece"], s["k"])])
     js = read_csv(os.path.join(a.csvdir, "joint_state.csv"))
     js = [r for r in js if r["channel"] == "SIM_JOINT_STATE"]
     js_t = np.array([int(r["utime"]) for r in js])
     js_q = np.array([[float(r["position_J%d" % j]) for j in range(1, 7)] for r in js])
+    js_rot = np.array([float(r["gripper_rotation"]) for r in js])
     pp = read_csv(os.path.join(a.csvdir, "piece_poses.csv"))
     names = [n for n in V.PIECE_NAMES if pp and (n + "_x") in pp[0] and pp[0][n + "_x"] != ""]
     for n in names:
         rows = [r for r in pp if r[n + "_held"] == "1"]
         if not rows or n not in grasp:
             continue
-        X_plan = grasp[n]
         # held intervals split where sim time jumps
         intervals, cur = [], [rows[0]]
         for r in rows[1:]:
@@ -72,7 +73,9 @@ def main():
                 cur = []
             cur.append(r)
         intervals.append(cur)
-        for iv in intervals:
+        for i_iv, iv in enumerate(intervals):
+            # the i-th held interval is the i-th pick of this piece (re-grasps)
+            X_plan = grasp[n][min(i_iv, len(grasp[n]) - 1)]
             out = []
             for r in iv:
                 k = int(np.searchsorted(js_t, int(r["utime"])))
@@ -81,8 +84,12 @@ def main():
                 T_p = V.pose_from_quat([float(r[n + c]) for c in ("_x", "_y", "_z")],
                                        [float(r[n + c]) for c in ("_qw", "_qx", "_qy", "_qz")])
                 X = np.linalg.inv(T_tcp) @ T_p
-                D = np.linalg.inv(X_plan) @ X   # offset from the planned grasp, piece frame
-                d_tcp = X[:3, 3] - X_plan[:3, 3]
+                if r is iv[0]:
+                    rot0 = js_rot[k]
+                # the pads turn the piece about TCP y (gripper.h): expected pose now
+                X_exp = V.rot_y(js_rot[k] - rot0) @ X_plan
+                D = np.linalg.inv(X_exp) @ X   # offset from the planned grasp, piece frame
+                d_tcp = X[:3, 3] - X_exp[:3, 3]
                 out.append((float(r["sim_time"]), d_tcp, rot_angle(D[:3, :3])))
             if a.trace == n:
                 for t, d, ang in out:
