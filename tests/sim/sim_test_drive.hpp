@@ -83,6 +83,17 @@ struct Driver {
     }
 };
 
+// Trapezoidal time law over distance dist (vmax reached, acc both ways; the
+// caller's dist >= vmax^2 / acc): position *s and rate *v at time t.
+inline void trapezoid(double t, double dist, double vmax, double acc, double *s, double *v)
+{
+    const double ta = vmax / acc, T = dist / vmax + ta;
+    if (t < ta) { *s = 0.5 * acc * t * t; *v = acc * t; }
+    else if (t < T - ta) { *s = 0.5 * acc * ta * ta + vmax * (t - ta); *v = vmax; }
+    else if (t < T) { const double r = T - t; *s = dist - 0.5 * acc * r * r; *v = acc * r; }
+    else { *s = dist; *v = 0; }
+}
+
 // Grasp frame: TCP z down (world -z), closing along world y.
 inline Eigen::Isometry3d grasp_pose(const Eigen::Vector3d &p)
 {

@@ -254,10 +254,7 @@ static void wrist_turn_case()
         for (int k = 1; k <= n; k++) {
             const double t = k * TICK_S;
             double s, v;
-            if (t < ta) { s = 0.5 * acc * t * t; v = acc * t; }
-            else if (t < T - ta) { s = 0.5 * acc * ta * ta + vmax * (t - ta); v = vmax; }
-            else if (t < T) { const double r = T - t; s = D - 0.5 * acc * r * r; v = acc * r; }
-            else { s = D; v = 0; }
+            simtest::trapezoid(t, D, vmax, acc, &s, &v);
             const double sign = dir == 0 ? 1.0 : -1.0, base = dir == 0 ? 0.0 : D;
             double q[UR5E_DOF], qd[UR5E_DOF] = {0};
             for (int i = 0; i < UR5E_DOF; i++) q[i] = q0[i];
@@ -324,10 +321,7 @@ static SwingResult held_swing(char piece, const Eigen::Isometry3d &X, double tcp
     for (int k = 1; k <= n; k++) {
         const double t = k * TICK_S;
         double sp, v;
-        if (t < ta) { sp = 0.5 * acc * t * t; v = acc * t; }
-        else if (t < T - ta) { sp = 0.5 * acc * ta * ta + vmax * (t - ta); v = vmax; }
-        else if (t < T) { const double r = T - t; sp = dist - 0.5 * acc * r * r; v = acc * r; }
-        else { sp = dist; v = 0; }
+        simtest::trapezoid(t, dist, vmax, acc, &sp, &v);
         double q[UR5E_DOF], qd[UR5E_DOF];
         for (int i = 0; i < UR5E_DOF; i++) {
             q[i] = q0[i] + dir[i] * sp;
