@@ -6,8 +6,8 @@ PNG plots and raw data under bench/ (see bench/README.md).
                                           [--out DIR] [--build DIR]
 
 Each section runs its real programs (build/bin/planner, build/bench/exec_bench,
-cyclictest, valgrind, build/bin/sim, build/bench/sim_bench, tools/vm/hil.sh)
-as subprocesses, one at a time, and records the load average before and after
+cyclictest, valgrind, build/bin/sim, build/bench/sim_bench, tools/vm/hil.sh,
+tools/dev/replay_local.py) as subprocesses, one at a time, and records the load average before and after
 each. Nothing here asserts a time: targets are compared and reported.
 Results of each section are kept as JSON in OUT/data/, so that RESULTS.md can
 be regenerated from the last run of every section (--report-only).
@@ -851,33 +851,160 @@ def hil_run(cfg, scene, plan, tag, cap_s=None):
 
 
 # ---------------------------------------------------------------- end to end
-def bench_e2e(cfg, planner_data):
-    out = {"formations": {}}
+# What the native rows are (RESULTS.md and the targets table say it the same way).
+NATIVE_LINK = "native, socketpair link between the two programs (no vcan on this host; not a CAN bus)"
+
+
+def normalize_e2e(d):
+    """e2e.json as {"vm": ..., "native": ...}. Runs before the native replay
+    existed stored the VM run's fields at the top level."""
+    if not d or d.get("skipped") or "native" in d or "vm" in d:
+        return d
+    return {"vm": d, "native": None, "machine": d.get("machine"), "programs": d.get("programs")}
+
+
+def sha256_file(path):
+    import hashlib
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()[:12]
+
+
+def native_replay(cfg, scene, plan, tag):
+    """tools/dev/replay_local.py: the snapshot of sim and executive (cfg.work/bin)
+    in lockstep over a SOCK_SEQPACKET socketpair; its report checked by
+    tests/hil/check_report.py (the HIL tests' own bounds)."""
+    rl = os.path.join(REPO, "tools", "dev", "replay_local.py")
+    bindir = os.path.join(cfg.work, "bin")
+    for name in ("sim", "executive"):
+        if cfg.bin.get(name) != os.path.join(bindir, name):
+            return {"error": "%s not built (no snapshot in %s)" % (name, os.path.relpath(bindir, REPO))}
+    rout = os.path.join(cfg.work, "native", tag)
+    env = dict(os.environ)
+    env["BUILD"] = cfg.work   # replay_local.py runs $BUILD/bin/{sim,executive}: the snapshot
+    res = run([sys.executable, rl, scene, plan, "--out", rout], env=env, timeout=cfg.e2e_native_cap_s)
+    r = {"rc": res["rc"], "replay_s": res["wall_s"], "cpu_s": res["cpu_s"], "load": res["load_before"][0],
+         "out_dir": os.path.relpath(rout, REPO), "capped": res["rc"] == 124, "cap_s": cfg.e2e_native_cap_s,
+         "cmd": "python3 tools/dev/replay_local.py %s %s --out %s" % (
+             os.path.relpath(scene, REPO), os.path.relpath(plan, REPO), os.path.relpath(rout, REPO))}
+    st = os.path.join(rout, "status")
+    if os.path.exists(st):
+        with open(st) as f:
+            for line in f:
+                k, _, v = line.strip().partition("=")
+                if k in ("executive", "sim"):
+                    r[k + "_rc"] = int(v)
+                elif k == "wall_s":
+                    r["status_wall_s"] = float(v)
+    elog = os.path.join(rout, "executive.log")
+    text = open(elog, errors="replace").read() if os.path.exists(elog) else ""
+    m = re.search(r"final state (\S+); ticks (\d+)", text)
+    if m:
+        r["final_state"] = m.group(1).rstrip(";")
+        r["ticks"] = int(m.group(2))
+    # The longest wait for a tick: a stall past the heartbeat timeout (350 ms of
+    # wall time, msgs/CAN_PROTOCOL.md) is a fault by design, even in lockstep.
+    w = re.search(r"wake latency min/mean/max [\d.]+/[\d.]+/([\d.]+) us", text)
+    if w:
+        r["wake_latency_max_ms"] = float(w.group(1)) / 1e3
+    fault = next((l.split("executive: ", 1)[-1].strip() for l in text.splitlines() if "FAULT" in l), "")
+    r["fault"] = fault.split("; flight recorder:")[0]
+    rep = os.path.join(rout, "report.json")
+    if os.path.exists(rep):
+        try:
+            with open(rep) as f:
+                j = json.load(f)
+        except ValueError as e:
+            j = None
+            r["error"] = "report.json unreadable: %s" % e
+        if j is not None:
+            for k in ("sim_time_s", "wall_time_s", "real_time_factor", "end_reason", "unplanned_contacts"):
+                r[k] = j.get(k)
+            pieces = j.get("pieces") or []
+            r["pieces"] = len(pieces)
+            if pieces:
+                worst = max(pieces, key=lambda p: p["position_error_m"])
+                r["max_position_error_mm"] = worst["position_error_m"] * 1e3
+                r["max_position_piece"] = worst["piece"]
+                r["max_orientation_error_deg"] = max(p["orientation_error_deg"] for p in pieces)
+            c = j.get("counters") or {}
+            r["can_rx_dropped"] = c.get("can_rx_dropped_kernel")
+            r["can_rx_rejected"] = c.get("can_rx_rejected")
+        chk = run([sys.executable, os.path.join(REPO, "tests", "hil", "check_report.py"), rep, tag], timeout=60)
+        r["check_rc"] = chk["rc"]
+        r["check_failures"] = [l[len("not ok - "):] for l in chk["out"].splitlines() if l.startswith("not ok")]
+    elif not r.get("error"):
+        r["error"] = "no report.json (replay_local exit %d): %s" % (
+            res["rc"], " / ".join((res["err"] + res["out"]).strip().splitlines()[-3:])[:300])
+    r["ok"] = (res["rc"] == 0 and r.get("executive_rc") == 0 and r.get("sim_rc") == 0 and
+               r.get("final_state") == "DONE" and r.get("check_rc") == 0)
+    return r
+
+
+def bench_e2e(cfg):
+    """Per formation: one plan (paper algorithm, first seed), then its lockstep
+    replay natively over a socketpair and, unless BENCH_E2E_VM=0 (or BENCH_VM=0),
+    over vcan0 in the VM. Without the VM the previous run's VM figures are kept
+    (with their own date)."""
     planner = cfg.bin["planner"]
-    vm_boot = run([os.path.join(REPO, "tools", "vm", "run.sh"), "--", "true"], timeout=300)
-    out["vm_boot_s"] = vm_boot["wall_s"] if vm_boot["rc"] == 0 else None
+    native = {"formations": {}}
+    if cfg.e2e_vm:
+        vm = {"formations": {}, "kept_from_previous_run": False}
+        vm_boot = run([os.path.join(REPO, "tools", "vm", "run.sh"), "--", "true"], timeout=300)
+        vm["vm_boot_s"] = vm_boot["wall_s"] if vm_boot["rc"] == 0 else None
+    else:
+        prev = normalize_e2e(load_json(cfg.out, "e2e.json")) or {}
+        vm = prev.get("vm")
+        if vm and not vm.get("skipped"):
+            vm = dict(vm, kept_from_previous_run=True)
+        else:
+            vm = {"skipped": "BENCH_E2E_VM=0 and no earlier VM run in %s" % os.path.relpath(
+                os.path.join(cfg.out, "data", "e2e.json"), REPO)}
     for form in cfg.formations:
         scene = os.path.join(REPO, "scenes", form + ".yaml")
         plan = os.path.join(cfg.work, "plans", "%s-e2e.wpf" % form)
         os.makedirs(os.path.dirname(plan), exist_ok=True)
-        res = run([planner, scene, "-o", plan, "--seed", str(cfg.seeds[0]), "--time-limit", str(cfg.time_limit),
-                   "--algorithm", "paper"], timeout=cfg.time_limit * 2 + 30)
-        r = {"plan_rc": res["rc"], "plan_s": res["wall_s"], "load": res["load_before"][0]}
-        if res["rc"] == 0:
-            h = hil_run(cfg, scene, plan, "e2e-" + form, cap_s=cfg.e2e_cap_s)
-            h["capped"] = any("stopped by signal" in l for l in h.get("hil_err", []))
-            r["replay"] = h
-            r["replay_s"] = h.get("wall_total_s")
-            r["total_s"] = r["plan_s"] + (h.get("wall_total_s") or 0)
-            r["ok"] = h.get("rc") == 0 and h.get("final_state") == "DONE"
-        else:
+        if os.path.exists(plan):
+            os.unlink(plan)
+        cmd = [planner, scene, "-o", plan, "--seed", str(cfg.seeds[0]), "--time-limit", str(cfg.time_limit),
+               "--algorithm", "paper"]
+        res = run(cmd, timeout=cfg.time_limit * 2 + 30)
+        p = {"plan_rc": res["rc"], "plan_s": res["wall_s"], "load": res["load_before"][0],
+             "plan_cmd": " ".join(os.path.relpath(c, REPO) if c.startswith(REPO) else c for c in cmd)}
+        if res["rc"] != 0:
             last = res["err"].strip().splitlines()[-1] if res["err"].strip() else ""
-            r["ok"] = False
-            r["why"] = "no plan (exit %d): %s" % (res["rc"], last[:200])
-        out["formations"][form] = r
-        log("e2e %s: %s" % (form, {k: v for k, v in r.items() if k != "replay"}))
-    out["machine"] = machine_info()
-    return out
+            p["ok"] = False
+            p["why"] = "no plan (exit %d): %s" % (res["rc"], last[:200])
+        else:
+            p["plan_sha256"] = sha256_file(plan)
+        if cfg.e2e_vm:
+            r = dict(p)
+            if res["rc"] == 0:
+                h = hil_run(cfg, scene, plan, "e2e-" + form, cap_s=cfg.e2e_cap_s)
+                h["capped"] = any("stopped by signal" in l for l in h.get("hil_err", []))
+                r["replay"] = h
+                r["replay_s"] = h.get("wall_total_s")
+                r["total_s"] = r["plan_s"] + (h.get("wall_total_s") or 0)
+                r["ok"] = h.get("rc") == 0 and h.get("final_state") == "DONE"
+            vm["formations"][form] = r
+            log("e2e VM %s: %s" % (form, {k: v for k, v in r.items() if k != "replay"}))
+        r = dict(p)
+        if res["rc"] == 0:
+            n = native_replay(cfg, scene, plan, "e2e-" + form)
+            r["replay"] = n
+            r["replay_s"] = n["replay_s"]
+            r["total_s"] = r["plan_s"] + n["replay_s"]
+            r["ok"] = n["ok"]
+            r["load_replay"] = n["load"]
+        native["formations"][form] = r
+        log("e2e native %s: plan %.2f s, replay %s s, %s" % (
+            form, r["plan_s"], fmt(r.get("replay_s")), "ok" if r.get("ok") else
+            "NOT ok: %s" % (r.get("why") or (r.get("replay") or {}).get("error") or
+                            (r.get("replay") or {}).get("check_failures") or (r.get("replay") or {}).get("fault"))))
+    native["machine"] = machine_info()
+    if cfg.e2e_vm:
+        vm["machine"] = native["machine"]
+        vm["programs"] = cfg.bin_info
+    return {"native": native, "vm": vm, "machine": native["machine"]}
 
 
 # ------------------------------------------------------------------ report
@@ -903,7 +1030,7 @@ def report(cfg, sections, before_sections):
     w3 = max([len(c) for _, _, c, _ in table] + [6])
     print("%-*s  %-*s  %-*s  %s" % (w1, "figure", w2, "measured", w3, "target", "met"))
     for a, b, c, d in table:
-        print("%-*s  %-*s  %-*s  %s" % (w1, a, w2, b, w3, c, "yes" if d else "NO"))
+        print("%-*s  %-*s  %-*s  %s" % (w1, a, w2, b, w3, c, d if isinstance(d, str) else "yes" if d else "NO"))
     print("load average now: %s; written %s" % (loadavg(), os.path.relpath(os.path.join(cfg.out, "RESULTS.md"),
                                                                            REPO)))
 
@@ -1154,36 +1281,108 @@ def report_md(cfg, sections, before_map, before_dates):
                           v >= 10 and w["held_after"]))
     # ---------------- e2e
     md += ["## 4. End to end", ""]
+    X = normalize_e2e(X)
     if not X:
         md += ["Not run in this invocation.", ""]
     else:
-        xm = X["machine"]
-        md += ["Run %s: `build/bin/planner` (paper algorithm, seed %s) then the lockstep replay through "
-               "`tools/vm/hil.sh` (sim + executive on vcan0 in the VM; VM boot alone: %s s)." % (
-                   xm["date"], cfg.seeds[0], fmt(X.get("vm_boot_s"))), ""]
-        rows = []
-        for form, r in X["formations"].items():
-            rp = r.get("replay", {})
-            why = ""
-            if rp.get("capped"):
-                why = "stopped after %s s of replay (cap) at tick %s" % (rp.get("cap_s"), rp.get("ticks"))
-            elif r.get("plan_rc") == 0 and rp.get("final_state") != "DONE":
-                why = next((l.split("executive: ", 2)[-1] for l in rp.get("hil_err", []) if "FAULT" in l), "")
-            boot = X.get("vm_boot_s")
-            if rp.get("capped") and rp.get("ticks") and rp.get("exec_wall_s"):
-                why += " (%.0f ticks/s)" % (rp["ticks"] / rp["exec_wall_s"])
-            rows.append([form, r.get("plan_s"), r.get("replay_s"),
-                         r.get("total_s"), (r["total_s"] - boot) if r.get("total_s") is not None and boot else None,
-                         ("capped: " + why if rp.get("capped") else
-                          rp.get("final_state", "-") + (": " + why.replace("FAULT: ", "", 1)[:140] if why else ""))
-                         if r.get("plan_rc") == 0
-                         else r.get("why", "")[:120], r.get("load")])
-            table.append(("end to end, %s" % form, fmt(r.get("total_s")) + " s" if r.get("ok") else "not done: " +
-                          (r.get("why") or why or rp.get("final_state", "replay failed"))[:70], "<= 30 s",
-                          bool(r.get("ok")) and r.get("total_s", 1e9) <= TARGETS["e2e_s"]))
-        md.append(md_table(["formation", "plan s", "replay s (incl. VM boot)", "total s", "total - VM boot s",
-                            "replay result", "load"], rows))
-        md += ["Native vcan would remove the VM boot and TCG overhead; this kernel has no CAN.", ""]
+        N = X.get("native")
+        V = X.get("vm")
+        md += ["### Native: socketpair link between the two programs (no vcan on this host; not a CAN bus)", ""]
+        if not N:
+            md += ["Not measured in this run (the native replay did not exist yet).", ""]
+        else:
+            md += ["Run %s: `build/bin/planner` (paper algorithm, seed %s, time limit %g s), then "
+                   "`tools/dev/replay_local.py SCENE PLAN`: the real `build/bin/sim` and `build/bin/executive` "
+                   "(the snapshots of this run) natively, in lockstep at 500 Hz, joined by a SOCK_SEQPACKET "
+                   "socketpair (`--can fd:N`) **in place of a CAN bus**: no vcan exists on this kernel, so nothing "
+                   "else hears the link and there is no bus timing; this is not the HIL test. *replay s* is the "
+                   "wall time of replay_local.py (both programs' start-up, the lockstep run and the sim's settle "
+                   "at the end); *total* = plan + replay. Result: the executive's final state, then the sim's "
+                   "report.json checked by `tests/hil/check_report.py` (every piece within 2 mm / 2 deg of its "
+                   "goal, zero unplanned contacts, no frame lost or rejected). *Longest wait for a tick*: the "
+                   "executive's maximum wake latency; heartbeats are paced by wall time in lockstep too "
+                   "(msgs/CAN_PROTOCOL.md), so a stall of either program past 350 ms on this shared machine faults "
+                   "the replay (a stalled executive: the arm node holds and sends EMCY 0x8130, heartbeat loss)." % (
+                       N["machine"]["date"], cfg.seeds[0], cfg.time_limit), ""]
+            rows = []
+            for form, r in N["formations"].items():
+                n = r.get("replay") or {}
+                if r.get("plan_rc") != 0:
+                    res = r.get("why", "")[:120]
+                elif n.get("error"):
+                    res = "error: " + n["error"][:120]
+                else:
+                    res = "%s (exit %s / sim %s)%s" % (
+                        "capped after %s s" % n.get("cap_s") if n.get("capped") else n.get("final_state", "-"),
+                        n.get("executive_rc", "-"), n.get("sim_rc", "-"),
+                        ": " + n["fault"].replace("FAULT: ", "", 1)[:120] if n.get("fault") else "")
+                err = ("%s mm (%s) / %s deg" % (fmt(n["max_position_error_mm"]), n.get("max_position_piece"),
+                                                fmt(n.get("max_orientation_error_deg")))
+                       if n.get("max_position_error_mm") is not None else "-")
+                chk = ("-" if n.get("check_rc") is None else "pass" if n["check_rc"] == 0 else
+                       "**fail**: " + "; ".join(n.get("check_failures") or ["exit %d" % n["check_rc"]])[:160])
+                rows.append([form, r.get("plan_s"), r.get("replay_s"), r.get("total_s"), res, n.get("ticks"),
+                             n.get("wake_latency_max_ms"), err, n.get("unplanned_contacts"), chk,
+                             "%s s, x%s" % (fmt(n.get("sim_time_s")), fmt(n.get("real_time_factor")))
+                             if n.get("sim_time_s") is not None else "-", r.get("load")])
+            md.append(md_table(["formation", "plan s", "replay s", "total s", "executive result", "ticks",
+                                "longest wait for a tick ms", "max piece error (worst piece) / max angle", "unplanned contacts",
+                                "check_report (2 mm / 2 deg)", "sim time, real-time factor", "load"], rows))
+        md += ["### In the VM: vcan0 under qemu TCG (software emulation)", ""]
+        if not V or V.get("skipped"):
+            md += ["Not measured: %s." % ((V or {}).get("skipped") or "no VM run recorded"), ""]
+        else:
+            xm = V["machine"]
+            if V.get("kept_from_previous_run"):
+                md += ["**Not rerun in this invocation** (`BENCH_E2E_VM=0`): the table below is the VM run of "
+                       "**%s** (git %s), kept from bench/data/e2e.json. Its plans came from that day's planner "
+                       "with the same command; they may differ from the plans replayed natively above." % (
+                           xm["date"], xm.get("git", "?")), ""]
+            md += ["Run %s: `build/bin/planner` (paper algorithm, seed %s) then the lockstep replay through "
+                   "`tools/vm/hil.sh` (sim + executive on vcan0 in the VM; VM boot alone: %s s)%s." % (
+                       xm["date"], cfg.seeds[0], fmt(V.get("vm_boot_s")),
+                       "; the same plan files as the native replay" if V.get("kept_from_previous_run") is False
+                       else ""), ""]
+            rows = []
+            for form, r in V["formations"].items():
+                rp = r.get("replay", {})
+                why = ""
+                if rp.get("capped"):
+                    why = "stopped after %s s of replay (cap) at tick %s" % (rp.get("cap_s"), rp.get("ticks"))
+                elif r.get("plan_rc") == 0 and rp.get("final_state") != "DONE":
+                    why = next((l.split("executive: ", 2)[-1] for l in rp.get("hil_err", []) if "FAULT" in l), "")
+                boot = V.get("vm_boot_s")
+                if rp.get("capped") and rp.get("ticks") and rp.get("exec_wall_s"):
+                    why += " (%.0f ticks/s)" % (rp["ticks"] / rp["exec_wall_s"])
+                rows.append([form, r.get("plan_s"), r.get("replay_s"),
+                             r.get("total_s"), (r["total_s"] - boot) if r.get("total_s") is not None and boot
+                             else None,
+                             ("capped: " + why if rp.get("capped") else
+                              rp.get("final_state", "-") + (": " + why.replace("FAULT: ", "", 1)[:140] if why else ""))
+                             if r.get("plan_rc") == 0
+                             else r.get("why", "")[:120], r.get("load")])
+            md.append(md_table(["formation", "plan s", "replay s (incl. VM boot)", "total s", "total - VM boot s",
+                                "replay result", "load"], rows))
+        md += ["Over vcan natively (the target's setting): **unmeasured here**, this kernel has no CAN. The native "
+               "figures above use the same programs and the same lockstep protocol, with a socketpair for the "
+               "bus.", ""]
+        for form, r in ((N or {}).get("formations") or {}).items():
+            n = r.get("replay") or {}
+            if r.get("ok"):
+                val = "%s s (plan %s + replay %s s; DONE, max error %s mm)" % (
+                    fmt(r["total_s"]), fmt(r["plan_s"]), fmt(r["replay_s"]), fmt(n.get("max_position_error_mm")))
+            else:
+                val = "not done: " + (r.get("why") or n.get("error") or n.get("fault") or
+                                      "; ".join(n.get("check_failures") or []) or
+                                      n.get("final_state", "replay failed"))[:70]
+            met = bool(r.get("ok")) and r.get("total_s", 1e9) <= TARGETS["e2e_s"]
+            table.append(("end to end, %s (%s; vcan-native unmeasured here)" % (form, NATIVE_LINK), val,
+                          "<= 30 s natively", "yes, over the socketpair" if met else False))
+        if not N:
+            for form in (V or {}).get("formations") or {}:
+                table.append(("end to end, %s (%s; vcan-native unmeasured here)" % (form, NATIVE_LINK),
+                              "not measured natively (VM replay only in that run)", "<= 30 s natively",
+                              "not measured"))
     # ---------------- targets
     md += ["## 5. Targets", "", "Targets of issue 5 against the figures above (the load average is beside each "
            "figure in its section). *Before* = the first full run of each section recorded in bench/data/before/ "
@@ -1191,7 +1390,8 @@ def report_md(cfg, sections, before_map, before_dates):
            "come from the harness's first runs and are the same where the section has been run once." % (
                ", ".join("%s %s" % (k, v) for k, v in sorted(before_dates.items())) or "none recorded yet"), ""]
     md.append(md_table(["figure", "before", "after (this run)", "target", "met (after)"],
-                       [[a, before_map.get(a, "-"), b, c, "yes" if d else "**no**"] for a, b, c, d in table]))
+                       [[a, before_map.get(a, "-"), b, c, d if isinstance(d, str) else "yes" if d else "**no**"]
+                        for a, b, c, d in table]))
     md += ["## Reproduce", "", "```",
            "make bench                      # full: 5 formations x 20 seeds x 2, 60 s at 500 Hz and 1 kHz, ...",
            "make bench BENCH_QUICK=1        # quick",
@@ -1207,6 +1407,9 @@ def report_md(cfg, sections, before_map, before_dates):
            "build/bin/sim scenes/formation5.yaml --no-can --duration 10 --report /tmp/r.json",
            "build/bench/sim_bench scenes/formation5.yaml --seconds 10",
            "SCENE=scenes/formation1.yaml PLAN=tests/wpf/good/one_piece.wpf HIL_LCM_LOG=0 bash tools/vm/hil.sh",
+           "make bench BENCH_ONLY=e2e BENCH_E2E_VM=0   # end to end natively only; the VM table is kept",
+           "python3 tools/dev/replay_local.py scenes/formation1.yaml /tmp/p.wpf --out /tmp/replay   # native, socketpair",
+           "python3 tests/hil/check_report.py /tmp/replay/report.json formation1",
            "```", "", "Raw data: bench/data/*.json (per run), bench/data/ompl/*.log.", ""]
     return md, table
 
@@ -1238,6 +1441,11 @@ def main():
     cfg.lockstep_cap_s = int(env("BENCH_LOCKSTEP_CAP_S") or (20 if q else 60))
     # An end-to-end replay longer than this is stopped (the target is 30 s in all).
     cfg.e2e_cap_s = int(env("BENCH_E2E_CAP_S") or (60 if q else 300))
+    # BENCH_E2E_VM=0: the end-to-end section replays natively only and keeps the
+    # VM table of the previous run (its replays cost up to 5 x 300 s of CPU).
+    cfg.e2e_vm = cfg.vm and (env("BENCH_E2E_VM") or "1") != "0"
+    # A native replay (seconds) longer than this is stopped.
+    cfg.e2e_native_cap_s = int(env("BENCH_E2E_NATIVE_CAP_S") or 300)
     # Quick runs never overwrite bench/RESULTS.md: they go to build/bench/quick unless told otherwise.
     cfg.out = os.path.abspath(cfg.out or (os.path.join(cfg.build, "bench", "quick") if q else
                                           os.path.join(REPO, "bench")))
@@ -1270,9 +1478,8 @@ def main():
             sections["sim"] = stamp(bench_sim(cfg))
             save_json(cfg.out, names["sim"], sections["sim"])
         if "e2e" in only:
-            if cfg.vm:
-                sections["e2e"] = stamp(bench_e2e(cfg, sections.get("planner")))
-                save_json(cfg.out, names["e2e"], sections["e2e"])
+            sections["e2e"] = stamp(bench_e2e(cfg))
+            save_json(cfg.out, names["e2e"], sections["e2e"])
     # The first full (not quick) run of a section is kept as its "before".
     before = {}
     for k, n in names.items():

@@ -3,7 +3,9 @@
 # Environment: BENCH_QUICK=1, BENCH_ONLY="planner exec sim e2e", BENCH_OUT=DIR,
 # BENCH_SEEDS, BENCH_FORMATIONS, BENCH_TIME_LIMIT, BENCH_EXEC_SECONDS,
 # BENCH_EXEC_CHUNKS, BENCH_SIM_SECONDS, BENCH_TICKS, BENCH_CALLGRIND_TICKS,
-# BENCH_EXEC_PLAN, BENCH_VM=0 (no VM runs), BUILD (default build).
+# BENCH_EXEC_PLAN, BENCH_VM=0 (no VM runs), BUILD (default build),
+# BENCH_E2E_VM=0 (end to end natively only; the VM table of the last run is kept),
+# BENCH_E2E_CAP_S (VM replay cap), BENCH_E2E_NATIVE_CAP_S (native replay cap).
 set -u
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 repo=$(cd "$here/.." && pwd)

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Smoke test of bench/bench.py (make bench): one formation, one seed, tiny
-durations, no VM, into a scratch directory. Prints TAP lines; asserts no
+durations, no VM (end to end: one native replay over a socketpair, seconds),
+into a scratch directory. Prints TAP lines; asserts no
 timing, only that every stage produced well-formed, self-consistent output."""
 import argparse
 import json
@@ -96,7 +97,7 @@ def run_all(build, scratch, out):
     env.update({"BENCH_OUT": out, "BENCH_QUICK": "1", "BENCH_FORMATIONS": "formation3", "BENCH_SEEDS": "1",
                 "BENCH_TIME_LIMIT": "2", "BENCH_EXEC_SECONDS": "0.5", "BENCH_EXEC_CHUNKS": "1",
                 "BENCH_SIM_SECONDS": "0.2", "BENCH_TICKS": "200", "BENCH_CALLGRIND_TICKS": "20", "BENCH_VM": "0",
-                "BENCH_ONLY": "planner,exec,sim", "BENCH_WORK": os.path.join(scratch, "work"), "BUILD": os.path.relpath(build, REPO)})
+                "BENCH_ONLY": "planner,exec,sim,e2e", "BENCH_WORK": os.path.join(scratch, "work"), "BUILD": os.path.relpath(build, REPO)})
     res = subprocess.run([sys.executable, os.path.join(REPO, "bench", "bench.py")], env=env, cwd=REPO,
                          capture_output=True, text=True, timeout=600)
     if not check(res.returncode == 0, "bench.py runs (exit 0)", "exit %d: %s" % (res.returncode, res.stderr[-800:])):
@@ -217,6 +218,44 @@ def run_all(build, scratch, out):
     sp = S.get("sim_program_idle", {})
     check(sp.get("steps") == 200 and abs((sp.get("sim_time_s") or 0) - 0.2) < 1e-9,
           "sim --no-can idle run reported 0.2 s of sim time", str(sp))
+
+    # --- end to end: native replay over a socketpair (BENCH_VM=0: no VM replay)
+    X = json.load(open(os.path.join(out, "data", "e2e.json")))
+    nf = (X.get("native") or {}).get("formations", {})
+    check(list(nf) == ["formation3"], "e2e: one native row, formation3", str(list(nf)))
+    check((X.get("vm") or {}).get("skipped", "").startswith("BENCH_E2E_VM=0"),
+          "e2e: VM replay skipped without earlier VM data, and says so", str(X.get("vm"))[:200])
+    r = nf.get("formation3", {})
+    n = r.get("replay") or {}
+    if check(r.get("plan_rc") == 0, "e2e: formation3 planned", r.get("why", "")):
+        rep = os.path.join(REPO, n.get("out_dir", "-"), "report.json")
+        if check(os.path.exists(rep), "e2e: the native replay wrote the sim's report.json", n.get("error", "")):
+            j = json.load(open(rep))
+            # Worst piece and contact count straight from the sim's report, beside the harness's figures.
+            worst_mm = max(p["position_error_m"] for p in j["pieces"]) * 1e3 if j["pieces"] else None
+            check(worst_mm is not None and abs(n.get("max_position_error_mm", -1) - worst_mm) < 1e-9 and
+                  n.get("unplanned_contacts") == j["unplanned_contacts"] and n.get("pieces") == len(j["pieces"]),
+                  "e2e: max piece error and unplanned contacts are the sim report's",
+                  "%s / %s vs %s / %s" % (n.get("max_position_error_mm"), n.get("unplanned_contacts"), worst_mm,
+                                          j["unplanned_contacts"]))
+        st = os.path.join(REPO, n.get("out_dir", "-"), "status")
+        stat = dict(l.strip().split("=", 1) for l in open(st)) if os.path.exists(st) else {}
+        check(stat.get("executive") is not None and int(stat["executive"]) == n.get("executive_rc") and
+              int(stat.get("sim", -999)) == n.get("sim_rc"), "e2e: exit codes read from replay_local's status",
+              "%s vs %s/%s" % (stat, n.get("executive_rc"), n.get("sim_rc")))
+        check(abs(r.get("total_s", -1) - r["plan_s"] - n.get("replay_s", 0)) < 1e-9 and n.get("replay_s", 0) > 0,
+              "e2e: total = plan + replay", str({k: r.get(k) for k in ("plan_s", "replay_s", "total_s")}))
+        if os.path.exists(rep) and r.get("ok"):
+            # A replay counted as done must be one the report shows within the HIL bounds (2 mm / 2 deg).
+            check(n.get("final_state") == "DONE" and worst_mm is not None and worst_mm <= 2.0 and j["unplanned_contacts"] == 0 and
+                  all(p["orientation_error_deg"] <= 2.0 for p in j["pieces"]),
+                  "e2e: a replay counted as done ended DONE with every piece within 2 mm / 2 deg, no unplanned contact",
+                  "%s, %s mm, %s contacts" % (n.get("final_state"), worst_mm, j["unplanned_contacts"]))
+        print("# e2e formation3 native: %s, replay %.1f s, max error %s mm, %s unplanned contacts, check_report %s" % (
+            n.get("final_state"), n.get("replay_s", 0), n.get("max_position_error_mm"), n.get("unplanned_contacts"),
+            n.get("check_rc")))
+    check("socketpair link between the two programs (no vcan on this host; not a CAN bus)" in md and
+          "vcan-native unmeasured here" in md, "e2e: RESULTS.md labels the native rows and the unmeasured vcan figure")
 
 
 if __name__ == "__main__":
