@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""Development replay: the real sim and the real executive, in lockstep, joined
+"""Development replay: the real sim and the real executive (lockstep, or real time with --realtime), joined
 by a socketpair instead of a CAN bus.
 
-    python3 tools/dev/replay_local.py SCENE PLAN [--out DIR] [--lcm-log] [--rate HZ]
+    python3 tools/dev/replay_local.py SCENE PLAN [--out DIR] [--lcm-log] [--rate HZ] [--realtime]
 
 Why: on a host without vcan the only bus is the TCG VM, where a formation
 takes minutes; natively the same lockstep replay takes seconds, which is what
@@ -43,6 +43,8 @@ def main():
     ap.add_argument("--out", default=None, help="output directory (default build/dev/<plan>)")
     ap.add_argument("--lcm-log", action="store_true", help="record LCM into OUT/lcm.log (private netns)")
     ap.add_argument("--rate", type=int, default=500, help="executive rate [Hz] (default 500)")
+    ap.add_argument("--realtime", action="store_true",
+                    help="real-time mode: the executive paced by the clock, the sim by the wall clock (no --lockstep)")
     ap.add_argument("--sim-arg", action="append", default=[], help="extra sim argument (repeatable)")
     ap.add_argument("--exec-arg", action="append", default=[], help="extra executive argument (repeatable)")
     ap.add_argument("--in-netns", action="store_true", help=argparse.SUPPRESS)
@@ -77,13 +79,14 @@ def main():
                                 os.path.join(out, "lcm.log")],
                                stdout=subprocess.DEVNULL, stderr=open(os.path.join(out, "lcm-logger.log"), "w"))
         time.sleep(0.3)
-    sim_cmd = [os.path.join(bindir, "sim"), a.scene, "--can", "fd:%d" % s_sim.fileno(), "--lockstep",
+    lock = [] if a.realtime else ["--lockstep"]
+    sim_cmd = [os.path.join(bindir, "sim"), a.scene, "--can", "fd:%d" % s_sim.fileno()] + lock + [
                "--rate", str(a.rate), "--report", os.path.join(out, "report.json")]
     if a.lcm_log:
         sim_cmd += ["--lcm", LCM_URL]
     sim_cmd += a.sim_arg
-    exec_cmd = [os.path.join(bindir, "executive"), "--can", "fd:%d" % s_exec.fileno(), a.plan, "--lockstep",
-                "--rate", str(a.rate), "--realtime-priority", "off",
+    exec_cmd = [os.path.join(bindir, "executive"), "--can", "fd:%d" % s_exec.fileno(), a.plan] + lock + [
+                "--rate", str(a.rate), "--realtime-priority", "try" if a.realtime else "off",
                 "--recorder", os.path.join(out, "flight-recorder.txt")]
     exec_cmd += ["--lcm", LCM_URL] if a.lcm_log else ["--no-lcm"]
     exec_cmd += a.exec_arg
