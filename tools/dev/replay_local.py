@@ -2,7 +2,7 @@
 """Development replay: the real sim and the real executive (lockstep, or real time with --realtime), joined
 by a socketpair instead of a CAN bus.
 
-    python3 tools/dev/replay_local.py SCENE PLAN [--out DIR] [--lcm-log] [--rate HZ] [--realtime]
+    python3 tools/dev/replay_local.py SCENE PLAN [--out DIR] [--lcm-log] [--lcm-url URL] [--rate HZ] [--realtime]
 
 Why: on a host without vcan the only bus is the TCG VM, where a formation
 takes minutes; natively the same lockstep replay takes seconds, which is what
@@ -16,6 +16,13 @@ tests and `make hil` use a real vcan interface.
 everything then runs in a private network namespace (unshare -n, loopback
 multicast, ttl=0) so no LCM traffic leaves the machine.
 
+--lcm-url URL makes both programs publish on URL without creating a namespace:
+for a caller that is already inside a private one and listens there itself
+(tests/viz/test_spy.sh runs lcm-spy and lcm-logger beside the replay). It is
+refused unless the current network namespace has no interface but lo and a
+udpm URL has ttl=0. With --lcm-log as well, the logger records URL (in the
+namespace --lcm-log makes).
+
 Writes OUT/report.json, OUT/sim.log, OUT/executive.log, OUT/status. Exit
 status: the executive's if nonzero, else the sim's.
 """
@@ -27,6 +34,7 @@ import sys
 import time
 
 LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
+NETDEV = "/proc/self/net/dev"   # the interfaces of this process's network namespace
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
@@ -36,12 +44,31 @@ def netns_setup():
         subprocess.run(cmd, check=True)
 
 
+def netns_interfaces():
+    """Names of the interfaces of the current network namespace."""
+    with open(NETDEV) as f:
+        return [line.split(":", 1)[0].strip() for line in f.readlines()[2:] if ":" in line]
+
+
+def check_lcm_url(url):
+    """Why URL may not be used here, or None: LCM must not leave the machine."""
+    others = [i for i in netns_interfaces() if i != "lo"]
+    if others:
+        return ("this network namespace has interfaces besides lo (%s): run inside a private one "
+                "(unshare -n, lo up, multicast on, route 224.0.0.0/4 dev lo)" % ", ".join(others))
+    if url.startswith("udpm://") and "ttl=0" not in url.split("?", 1)[-1].split("&"):
+        return "a udpm URL needs ttl=0 (e.g. %s)" % LCM_URL
+    return None
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("scene")
     ap.add_argument("plan")
     ap.add_argument("--out", default=None, help="output directory (default build/dev/<plan>)")
     ap.add_argument("--lcm-log", action="store_true", help="record LCM into OUT/lcm.log (private netns)")
+    ap.add_argument("--lcm-url", default=None, metavar="URL",
+                    help="both programs publish on URL, in the current (private) network namespace")
     ap.add_argument("--rate", type=int, default=500, help="executive rate [Hz] (default 500)")
     ap.add_argument("--realtime", action="store_true",
                     help="real-time mode: the executive paced by the clock, the sim by the wall clock (no --lockstep)")
@@ -56,6 +83,13 @@ def main():
         return subprocess.call(["unshare", "-n", "--"] + argv)
     if a.in_netns:
         netns_setup()
+    lcm_url = a.lcm_url or LCM_URL
+    if a.lcm_url is not None:
+        why = check_lcm_url(a.lcm_url)
+        if why:
+            print("replay_local: error: --lcm-url %s: %s" % (a.lcm_url, why), file=sys.stderr)
+            return 2
+    publish = a.lcm_log or a.lcm_url is not None
 
     build = os.environ.get("BUILD", "build")
     bindir = os.path.join(REPO, build, "bin") if not os.path.isabs(build) else os.path.join(build, "bin")
@@ -75,20 +109,20 @@ def main():
 
     rec = None
     if a.lcm_log:
-        rec = subprocess.Popen(["/usr/bin/lcm-logger", "-q", "-f", "--lcm-url=" + LCM_URL,
+        rec = subprocess.Popen(["/usr/bin/lcm-logger", "-q", "-f", "--lcm-url=" + lcm_url,
                                 os.path.join(out, "lcm.log")],
                                stdout=subprocess.DEVNULL, stderr=open(os.path.join(out, "lcm-logger.log"), "w"))
         time.sleep(0.3)
     lock = [] if a.realtime else ["--lockstep"]
     sim_cmd = [os.path.join(bindir, "sim"), a.scene, "--can", "fd:%d" % s_sim.fileno()] + lock + [
                "--rate", str(a.rate), "--report", os.path.join(out, "report.json")]
-    if a.lcm_log:
-        sim_cmd += ["--lcm", LCM_URL]
+    if publish:
+        sim_cmd += ["--lcm", lcm_url]
     sim_cmd += a.sim_arg
     exec_cmd = [os.path.join(bindir, "executive"), "--can", "fd:%d" % s_exec.fileno(), a.plan] + lock + [
                 "--rate", str(a.rate), "--realtime-priority", "try" if a.realtime else "off",
                 "--recorder", os.path.join(out, "flight-recorder.txt")]
-    exec_cmd += ["--lcm", LCM_URL] if a.lcm_log else ["--no-lcm"]
+    exec_cmd += ["--lcm", lcm_url] if publish else ["--no-lcm"]
     exec_cmd += a.exec_arg
     t0 = time.monotonic()
     with open(os.path.join(out, "sim.log"), "w") as sim_log:
