@@ -428,7 +428,7 @@ int main(int argc, char **argv)
                     realtime_next = now;
                 }
                 while (now >= realtime_next) {
-                    nd.realtime_step(now, sock);
+                    nd.realtime_step(realtime_next, sock);  // the step's slot, also in a catch-up burst
                     realtime_next += w.params().step_s;
                 }
             }

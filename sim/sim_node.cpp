@@ -160,8 +160,15 @@ void Node::latch(uint16_t n)
         }
         s.valid = false;  // used or ignored: never latched twice
     }
-    if (arm_op)
+    if (arm_op) {
         for (int i = 0; i < UR5E_DOF; i++) qd_cmd_[i] = (sp_cur_[i] - sp_prev_[i]) / tick_s_;
+        if (!p_.lockstep) {
+            // The servo starts tick n from setpoint n-1: the first SYNC after
+            // START has the hold target as its predecessor.
+            if (ref_newest_ < 0) ref_store(sync_unwrapped_ - 1, sp_prev_);
+            ref_store(sync_unwrapped_, sp_cur_);
+        }
+    }
     const bool gfresh = grip_slot_.valid && grip_slot_.sp.counter == n;
     if (grip_slot_.valid && !gfresh) c_.stale_setpoints++;
     if (!gfresh && grip_op) c_.missing_setpoints++;
@@ -178,7 +185,7 @@ void Node::apply_to_world()
 {
     // The setpoint of tick n is reached at the end of tick n: the servo runs
     // from the previous setpoint at the feedforward rate.
-    if (state_[ARM] == UR5E_CAN_STATE_OPERATIONAL && !holding_) w_.set_arm_setpoint(sp_prev_.data(), qd_cmd_.data());
+    if (p_.lockstep && state_[ARM] == UR5E_CAN_STATE_OPERATIONAL && !holding_) w_.set_arm_setpoint(sp_prev_.data(), qd_cmd_.data());
     const double rate = (grip_rot_cmd_ - grip_rot_prev_) / tick_s_;
     w_.set_gripper_setpoint(grip_width_cmd_, grip_rot_cmd_, rate, grip_force_cmd_);
 }
@@ -194,8 +201,113 @@ void Node::handle_sync(uint16_t n, double wall_now_s, FrameSink &out)
         send_emcy(ARM, UR5E_CAN_EMCY_NO_ERROR, 0, out);
     }
     latch(n);
+    if (!p_.lockstep && state_[ARM] == UR5E_CAN_STATE_OPERATIONAL && !holding_) {
+        ref_arrival(wall_now_s);
+    }
     apply_to_world();
     if (p_.lockstep) run_tick(out);
+}
+
+// ---------------------------------------------------------------- real-time reference
+void Node::ref_reset()
+{
+    for (RefEntry &e : ref_) e.n = -1;
+    ref_newest_ = -1;
+    ref_late_count_ = 0;
+    ref_late_fill_ = 0;
+    ref_gap_ = false;
+}
+
+void Node::ref_arrival(double wall_s)
+{
+    const double late = wall_s - (double)sync_unwrapped_ * tick_s_;
+    if (ref_gap_) ref_late_fill_ = 0;
+    ref_gap_ = false;
+    ref_late_[(size_t)(ref_late_fill_ % REF_LATE_WINDOW)] = late;
+    ref_late_fill_++;
+    ref_late_count_++;
+    const long long n = std::min<long long>(ref_late_fill_, REF_LATE_WINDOW);
+    double m = ref_late_[0];
+    for (long long i = 1; i < n; i++) m = std::min(m, ref_late_[(size_t)i]);
+    ref_offset_target_s_ = m;
+    // Further off than the servo extrapolates an old setpoint: the reference
+    // has stopped anyway, start again from the new grid (the old behaviour).
+    if (ref_late_count_ == 1 || std::fabs(ref_offset_s_ - m) > w_.params().setpoint_extrapolate_max_s) {
+        ref_offset_s_ = m;
+        ref_offset_rate_ = 0;
+        ref_filter_wall_s_ = wall_s;
+    }
+}
+
+void Node::ref_advance(double wall_s)
+{
+    // Critically damped: offset'' = w^2 (target - offset) - 2 w offset',
+    // in steps of at most a physics step (semi-implicit Euler).
+    const double w = REF_OFFSET_OMEGA_1_S, h_max = w_.params().step_s;
+    while (ref_filter_wall_s_ < wall_s) {
+        const double h = std::min(h_max, wall_s - ref_filter_wall_s_);
+        ref_offset_rate_ += h * (w * w * (ref_offset_target_s_ - ref_offset_s_) - 2.0 * w * ref_offset_rate_);
+        ref_offset_s_ += h * ref_offset_rate_;
+        ref_filter_wall_s_ += h;
+    }
+}
+
+static size_t ref_slot(long long n, int ring) { return (size_t)(((n % ring) + ring) % ring); }
+
+void Node::ref_store(long long n, const std::array<double, UR5E_DOF> &q)
+{
+    if (n < 0) return;
+    RefEntry &e = ref_[ref_slot(n, REF_RING)];
+    e.n = n;
+    e.q_rad = q;
+    if (n > ref_newest_) ref_newest_ = n;
+}
+
+// The reference for the physics step due at wall_s: setpoints n-1 -> n
+// interpolated over tick n's slot, or, past the newest setpoint, extrapolated
+// from it at its rate for at most setpoint_extrapolate_max_s (as the world's
+// servo does with an old setpoint). False when there is none yet.
+bool Node::ref_at(double wall_s, double q[UR5E_DOF], double qd[UR5E_DOF])
+{
+    if (ref_late_count_ == 0 || ref_newest_ < 1) return false;
+    const double c = (wall_s - ref_offset_s_) / tick_s_ - 1.0;  // fractional counter of the reference
+    if (c > (double)ref_newest_ + REF_GAP_TICKS) ref_gap_ = true;
+    const RefEntry &nw = ref_[ref_slot(ref_newest_, REF_RING)];
+    if (c >= (double)ref_newest_) {
+        const RefEntry &pv = ref_[ref_slot(ref_newest_ - 1, REF_RING)];
+        const bool have_prev = pv.n == ref_newest_ - 1;
+        const double age = std::min((c - (double)ref_newest_) * tick_s_, w_.params().setpoint_extrapolate_max_s);
+        for (int i = 0; i < UR5E_DOF; i++) {
+            qd[i] = have_prev ? (nw.q_rad[i] - pv.q_rad[i]) / tick_s_ : 0.0;
+            q[i] = nw.q_rad[i] + qd[i] * age;
+        }
+        return true;
+    }
+    // Not before the oldest counter the ring can hold.
+    long long lo = (long long)std::floor(c);
+    if (lo < ref_newest_ - (REF_RING - 1)) lo = ref_newest_ - (REF_RING - 1);
+    // A counter that never arrived (a lost SYNC): the nearest stored ones around it.
+    long long a = lo;
+    while (a > ref_newest_ - REF_RING && ref_[ref_slot(a, REF_RING)].n != a) a--;
+    long long b = lo + 1;
+    while (b < ref_newest_ && ref_[ref_slot(b, REF_RING)].n != b) b++;
+    const RefEntry &ea = ref_[ref_slot(a, REF_RING)];
+    const RefEntry &eb = ref_[ref_slot(b, REF_RING)];
+    if (ea.n != a || eb.n != b) {  // before the first setpoint stored: hold the oldest
+        const RefEntry &e0 = eb.n == b ? eb : nw;
+        for (int i = 0; i < UR5E_DOF; i++) {
+            q[i] = e0.q_rad[i];
+            qd[i] = 0;
+        }
+        return true;
+    }
+    const double span = (double)(b - a);
+    const double f = std::max(0.0, std::min(1.0, (c - (double)a) / span));
+    for (int i = 0; i < UR5E_DOF; i++) {
+        qd[i] = (eb.q_rad[i] - ea.q_rad[i]) / (span * tick_s_);
+        q[i] = ea.q_rad[i] + f * (eb.q_rad[i] - ea.q_rad[i]);
+    }
+    return true;
 }
 
 // ---------------------------------------------------------------- physics
@@ -242,10 +354,14 @@ void Node::run_tick(FrameSink &out)
     if (hook_) hook_->after_tick();
 }
 
-void Node::realtime_step(double wall_now_s, FrameSink &out)
+void Node::realtime_step(double step_due_wall_s, FrameSink &out)
 {
-    (void)wall_now_s;
     if (holding_ && realtime_steps_ % steps_per_tick_ == 0) hold_update();
+    if (!holding_ && state_[ARM] == UR5E_CAN_STATE_OPERATIONAL) {
+        double q[UR5E_DOF], qd[UR5E_DOF];
+        if (ref_late_count_ > 0) ref_advance(step_due_wall_s);
+        if (ref_at(step_due_wall_s, q, qd)) w_.set_arm_setpoint(q, qd);
+    }
     const double t0 = w_.time_s();
     w_.step();
     realtime_steps_++;
@@ -290,6 +406,7 @@ void Node::on_frame(const struct can_frame &frame, double wall_now_s, FrameSink 
                         w_.set_arm_setpoint(sp_cur_.data(), qd_cmd_.data());
                         last_sync_wall_s_ = wall_now_s;
                         setpoint_timeout_sent_ = false;
+                        ref_reset();
                     }
                     set_state(node, UR5E_CAN_STATE_OPERATIONAL);
                 }

@@ -75,8 +75,11 @@ public:
     // One received frame at wall time now.
     void on_frame(const struct can_frame &frame, double wall_now_s, FrameSink &out);
     // Real time: one physics step (call at 1/step_s on the wall clock);
-    // feedback goes out every steps_per_tick steps.
-    void realtime_step(double wall_now_s, FrameSink &out);
+    // feedback goes out every steps_per_tick steps. step_due_wall_s is the
+    // wall time the step is due at (its slot on the 1 kHz grid), not the time
+    // it happens to run: after the sim was descheduled it catches up in a
+    // burst, and each step of the burst follows the setpoints of its own slot.
+    void realtime_step(double step_due_wall_s, FrameSink &out);
     // Wall-clock duties (both modes): heartbeats, executive heartbeat loss,
     // setpoint timeout. Call often (at least every few ms).
     void poll(double wall_now_s, FrameSink &out);
@@ -136,6 +139,11 @@ private:
     void set_state(int node, uint8_t s);
     void enter_hold(int node, uint8_t s);
     void update_grip_status();
+    void ref_reset();
+    void ref_store(long long n, const std::array<double, UR5E_DOF> &q);
+    void ref_arrival(double wall_s);
+    void ref_advance(double wall_s);
+    bool ref_at(double wall_s, double q[UR5E_DOF], double qd[UR5E_DOF]);
 
     World &w_;
     NodeParams p_;
@@ -170,6 +178,43 @@ private:
     bool sync_since_step_ = false;    // real time: a SYNC arrived since the last physics step
     bool setpoint_timeout_sent_ = false;
     long realtime_steps_ = 0;         // real time: physics steps since start
+
+    // Real time: the arm's reference is played back on the executive's own
+    // timeline, not restarted at each SYNC's arrival. Setpoint n is due at
+    // wall time ref_offset_s_ + (n + 1) * tick (the lockstep timing: the
+    // servo runs from setpoint n-1 towards n during the tick after SYNC n).
+    // The offset follows the earliest arrival (wall time of SYNC n minus
+    // n * tick: the executive's clock grid plus the least delay) of the last
+    // REF_LATE_WINDOW SYNCs through a critically damped filter, so that a
+    // new grid (the executive restarts its schedule after a missed deadline)
+    // is taken up smoothly. Arrival jitter of a physics step, or a burst of
+    // SYNCs after the sim was descheduled, then no longer makes the reference
+    // jump by qd * jitter (2.9 mrad at 2.9 rad/s), which the stiff servo
+    // turned into one-step joint accelerations of 150-370 rad/s^2 and a held
+    // piece slipping.
+    // Setpoints kept [ticks]: more than a catch-up burst spans (the main loop
+    // skips ahead beyond 0.1 s of lag: 100 ticks at 1 kHz).
+    static constexpr int REF_RING = 128;
+    static constexpr int REF_LATE_WINDOW = 32;            // arrivals the earliest one is taken from [SYNCs]
+    static constexpr double REF_OFFSET_OMEGA_1_S = 20.0;  // offset filter natural frequency [rad/s]
+    // A step that ran this far past the newest setpoint's slot means the
+    // executive was late: it restarts its schedule from then on (no burst),
+    // so the arrivals before are dropped from the window. [ticks]
+    static constexpr double REF_GAP_TICKS = 0.75;
+    struct RefEntry {
+        long long n = -1;                             // unwrapped counter, -1 = empty
+        std::array<double, UR5E_DOF> q_rad{};         // latched setpoint [rad]
+    };
+    std::array<RefEntry, REF_RING> ref_{};
+    long long ref_newest_ = -1;       // newest counter stored, -1 = none since START
+    std::array<double, REF_LATE_WINDOW> ref_late_{};  // recent arrival offsets (wall - n * tick) [s]
+    long long ref_late_count_ = 0;    // arrival offsets recorded since START
+    long long ref_late_fill_ = 0;     // ... of them in the window since the last gap
+    bool ref_gap_ = false;            // a step ran REF_GAP_TICKS past the newest setpoint since the last SYNC
+    double ref_offset_target_s_ = 0;  // earliest arrival offset in the window [s]
+    double ref_offset_s_ = 0;         // filtered offset the reference uses [s]
+    double ref_offset_rate_ = 0;      // its rate [s/s]
+    double ref_filter_wall_s_ = 0;    // wall time the filter was last advanced to [s]
 
     // HOLD: decelerating setpoint.
     bool holding_ = true;
