@@ -405,12 +405,16 @@ int main(int argc, char **argv)
             struct can_frame f;
             std::string err;
             int rr;
-            // Wall-clock duties between frames too: a steady stream of SYNCs
-            // must not starve the heartbeats.
+            // Lockstep: wall-clock duties between frames too (ticks run inside
+            // on_frame). The heartbeats have their own thread.
+            // In real time the timeouts are judged only after the queue is
+            // drained: after the sim was descheduled its oldest frames are
+            // old, and the SYNCs queued behind them are not late (a false
+            // SETPOINT_TIMEOUT, EMCY 0x8250, after a 50 ms stall of the sim).
             while ((rr = sock.recv(&f, &err)) == 1) {
                 const double t = wall_now_s();
                 nd.on_frame(f, t, sock);
-                nd.poll(t, sock);
+                if (o.lockstep) nd.poll(t, sock);
             }
             // An fd: link closes when the executive leaves; after it announced
             // the end of the plan that is the normal end, not an error.
