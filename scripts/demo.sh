@@ -5,6 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=build/demo
 mkdir -p "$out"
+# The summary lists the pictures it finds here: none of an earlier run.
+rm -f "$out"/*.png "$out"/*.gif "$out"/*.mp4
 scene=${SCENE:-scenes/formation1.yaml}
 step() { printf '\n== %s\n' "$*"; }
 
