@@ -217,6 +217,10 @@ int can_io_poll(can_io_t *io, int timeout_ms)
         ssize_t n = recvmsg(io->fd, &msg, MSG_DONTWAIT);
         if (n < 0) {
             if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return processed;
+            /* fd: link: a peer that closed with frames unread makes the kernel report
+             * ECONNRESET once, before the frames still queued here: read on, end of
+             * file follows. (A CAN socket does not report it.) */
+            if (errno == ECONNRESET) continue;
             fprintf(stderr, "executive: recvmsg CAN socket %s: %s\n", io->ifname, strerror(errno));
             return -1;
         }

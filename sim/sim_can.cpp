@@ -119,6 +119,10 @@ int CanSocket::recv(struct can_frame *f, std::string *err)
         if (n < 0) {
             if (errno == EAGAIN || errno == EWOULDBLOCK) return 0;
             if (errno == EINTR) return 0;
+            // fd: link: a peer that closed with frames unread makes the kernel
+            // report ECONNRESET once, before the frames still queued here (its
+            // last heartbeat among them): read on, end of file follows.
+            if (errno == ECONNRESET) continue;
             if (err) *err = syserr("recvmsg(" + ifname_ + ")");
             return -1;
         }

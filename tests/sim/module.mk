@@ -25,3 +25,14 @@ $(SIM_LCM_TEST): $(call objs,tests/sim/test_sim_lcm.cpp sim/sim_lcm.cpp) $(call 
 
 TESTS += $(SIM_TEST_BINS) tests/sim/test_sim_lcm.sh
 TEST_DEPS += $(SIM_TEST_BINS) $(SIM_LCM_TEST)
+
+# The sim's fd: development link (sim/sim_can.cpp): frames queued before the
+# peer left are still read, then end of file.
+SIM_FDLINK_TEST := $(BUILD)/tests/sim/test_sim_fdlink
+$(call objs,tests/sim/test_sim_fdlink.cpp): EXTRA_CXXFLAGS := $(SIM_CXXFLAGS)
+$(call objs,tests/sim/test_sim_fdlink.cpp): EXTRA_CPPFLAGS := -I. -Itests
+$(SIM_FDLINK_TEST): $(call objs,tests/sim/test_sim_fdlink.cpp sim/sim_can.cpp) $(SIM_WORLD_LIBS)
+	@mkdir -p $(dir $@)
+	$(CXX) $(LDSAN) -o $@ $(call objs,tests/sim/test_sim_fdlink.cpp sim/sim_can.cpp) $(SIM_WORLD_LIBS) $(SIM_WORLD_LDLIBS)
+TESTS += $(SIM_FDLINK_TEST)
+TEST_DEPS += $(SIM_FDLINK_TEST)
