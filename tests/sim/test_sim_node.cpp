@@ -10,8 +10,13 @@
 
 #include "sim/sim_node.hpp"
 #include "sim/sim_world.hpp"
+#include "sim_test_frames.hpp"
 #include "sim_test_scene.hpp"
 #include "tap.h"
+
+using simtest::exec_hb;
+using simtest::nmt;
+using simtest::sync_frame;
 
 struct Capture : sim::FrameSink {
     std::vector<struct can_frame> frames;
@@ -40,33 +45,6 @@ struct Capture : sim::FrameSink {
     }
     void clear() { frames.clear(); }
 };
-
-static struct can_frame nmt(uint8_t cmd, uint8_t node)
-{
-    ur5e_can_nmt_t m{cmd, node};
-    struct can_frame f;
-    ur5e_can_encode_nmt(&m, &f);
-    return f;
-}
-
-static struct can_frame sync_frame(uint16_t n)
-{
-    ur5e_can_sync_t m{n};
-    struct can_frame f;
-    ur5e_can_encode_sync(&m, &f);
-    return f;
-}
-
-static struct can_frame exec_hb(uint8_t state, uint8_t seq)
-{
-    ur5e_can_heartbeat_t m{};
-    m.node_id = UR5E_CAN_NODE_EXECUTIVE;
-    m.state = state;
-    m.seq = seq;
-    struct can_frame f;
-    ur5e_can_encode_heartbeat(&m, &f);
-    return f;
-}
 
 // One executive tick: setpoints with counter n, then SYNC n.
 static void exec_tick(sim::Node &node, Capture &out, const double q[UR5E_DOF], double width, double rot, uint16_t n,

@@ -25,31 +25,17 @@
 
 #include "sim/sim_node.hpp"
 #include "sim/sim_world.hpp"
+#include "sim_test_frames.hpp"
 #include "sim_test_scene.hpp"
 #include "tap.h"
+
+using simtest::exec_hb;
+using simtest::nmt;
+using simtest::sync_frame;
 
 struct Null : sim::FrameSink {
     int send(const struct can_frame &) override { return 0; }
 };
-
-static struct can_frame nmt(uint8_t cmd, uint8_t node)
-{
-    ur5e_can_nmt_t m{cmd, node};
-    struct can_frame f;
-    ur5e_can_encode_nmt(&m, &f);
-    return f;
-}
-
-static struct can_frame exec_hb(uint8_t state, uint8_t seq)
-{
-    ur5e_can_heartbeat_t m{};
-    m.node_id = UR5E_CAN_NODE_EXECUTIVE;
-    m.state = state;
-    m.seq = seq;
-    struct can_frame f;
-    ur5e_can_encode_heartbeat(&m, &f);
-    return f;
-}
 
 static const int JOINT = 2;                 // joint 3, the elbow (the fast joint of the failing move)
 static const double TICK_S = 0.002;         // executive period [s]
@@ -126,10 +112,7 @@ static Result run(bool jitter)
             struct can_frame f[UR5E_CAN_JOINT_PAIRS];
             ur5e_can_encode_arm_setpoint(q, (uint16_t)n, f);
             for (auto &fr : f) node.on_frame(fr, now, out);
-            ur5e_can_sync_t s{(uint16_t)n};
-            struct can_frame sf;
-            ur5e_can_encode_sync(&s, &sf);
-            node.on_frame(sf, now, out);
+            node.on_frame(sync_frame((uint16_t)n), now, out);
         }
         node.realtime_step(due, out);
         const double qd = w.arm().qd_rad_s[JOINT];
