@@ -22,6 +22,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "viz"))
 import vizlib as V  # noqa: E402
+from storyboard import plan_events  # noqa: E402
 
 
 def rot_angle(R):
@@ -43,17 +44,13 @@ def main():
     plan = V.load_plan(a.plan)
     scene = V.load_scene(a.scene or plan.scene)
     base = scene.base
-    # Planned grasp: TCP at the end of the segment before each pick event.
+    # Planned grasp: the piece in the TCP frame at each pick event (the
+    # plan's configuration there, as the storyboard draws it).
     grasp = {}
-    q_last = plan.home
-    for s in plan.segments:
-        if s["kind"] == "joint":
-            q_last = s["q"][-1]
-        elif s["kind"] == "line":
-            q_last = s["q"]
-        elif s["kind"] == "event" and s["what"] == "pick":
-            T_tcp = V.fk(q_last) @ plan.tcp
-            grasp.setdefault(s["piece"], []).append(np.linalg.inv(T_tcp) @ plan.parts[(s["piece"], s["k"])])
+    for seg, q, _, _, _, _ in plan_events(plan):
+        if seg["what"] == "pick":
+            T_tcp = V.fk(q) @ plan.tcp
+            grasp.setdefault(seg["piece"], []).append(np.linalg.inv(T_tcp) @ plan.parts[(seg["piece"], seg["k"])])
     js = read_csv(os.path.join(a.csvdir, "joint_state.csv"))
     js = [r for r in js if r["channel"] == "SIM_JOINT_STATE"]
     js_t = np.array([int(r["utime"]) for r in js])
