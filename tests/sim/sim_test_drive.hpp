@@ -103,6 +103,19 @@ inline Eigen::Isometry3d grasp_pose(const Eigen::Vector3d &p)
     return T;
 }
 
+// Top-down grasp at `grasp` (the TCP starts approach_m above it): descend in
+// 1.6 s, wait 0.1 s, squeeze at the nominal force for 0.8 s, lift lift_m in
+// 1.5 s, wait 0.2 s.
+inline void grasp_and_lift(Driver &d, const Eigen::Vector3d &grasp, double approach_m, double lift_m)
+{
+    d.line(grasp_pose(grasp + Eigen::Vector3d(0, 0, approach_m)), grasp, 1.6);
+    d.hold(0.1);
+    d.w.set_gripper_setpoint(0.0, 0.0, 0.0, 0.0);
+    d.hold(0.8);
+    d.line(grasp_pose(grasp), grasp + Eigen::Vector3d(0, 0, lift_m), 1.5);
+    d.hold(0.2);
+}
+
 // Slip in the grip: the piece's motion relative to the finger pads (what
 // friction must prevent), and relative to the TCP (adds the grip centre's
 // own shift: on the table, table friction holds the piece a few um off the

@@ -235,13 +235,7 @@ static void wrist_turn_case()
     Driver &d = f.d;
     const SlipCtx &slip = f.slip;
     const Eigen::Vector3d grasp_meas = f.settle();
-    d.line(grasp_pose(grasp_meas + Eigen::Vector3d(0, 0, f.approach)), grasp_meas, 1.6);
-    d.hold(0.1);
-    w.set_gripper_setpoint(0.0, 0.0, 0.0, 0.0);
-    d.hold(0.8);
-    const Eigen::Vector3d up = grasp_meas + Eigen::Vector3d(0, 0, 0.15);
-    d.line(grasp_pose(grasp_meas), up, 1.5);
-    d.hold(0.2);
+    simtest::grasp_and_lift(d, grasp_meas, f.approach, 0.15);
     CHECK(w.gripper().held_piece == 0, "piece not held after the lift");
     f.start_slip();
     // Trapezoid in each direction: 2.8 rad/s, 8 rad/s^2, 1.2 rad (joints 4 and 6 together).
@@ -305,12 +299,7 @@ static SwingResult held_swing(char piece, const Eigen::Isometry3d &X, double tcp
     Driver d(w);
     d.hold(0.3);
     const Eigen::Vector3d gm = (w.piece_pose(0) * X.inverse()).translation();
-    d.line(grasp_pose(gm + Eigen::Vector3d(0, 0, 0.08)), gm, 1.6);
-    d.hold(0.1);
-    w.set_gripper_setpoint(0.0, 0.0, 0.0, 0.0);
-    d.hold(0.8);
-    d.line(grasp_pose(gm), gm + Eigen::Vector3d(0, 0, 0.15), 1.5);
-    d.hold(0.2);
+    simtest::grasp_and_lift(d, gm, 0.08, 0.15);
     if (w.gripper().held_piece != 0 || d.ik_failed) return res;
     const Eigen::Isometry3d X0 = w.tcp_pose().inverse() * w.piece_pose(0);
     const double vmax = 2.83, acc = 8.0, ta = vmax / acc, T = dist / vmax + ta;
