@@ -140,6 +140,7 @@ std::string report_json(World &w, const ReportInfo &info)
     o += "  \"physics\": {\"contacts_made\": " + std::to_string(st.contacts_made) +
          ", \"contacts_merged\": " + std::to_string(st.contacts_merged) +
          ", \"contacts_dropped\": " + std::to_string(st.contacts_dropped) +
+         ", \"grip_anchor_slips\": " + std::to_string(st.grip_anchor_slips) +
          ", \"ode_messages\": " + std::to_string(st.ode_messages) + "},\n";
     std::string ctr;
     for (size_t k = 0; k < info.counters.size(); k++)

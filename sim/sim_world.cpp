@@ -401,14 +401,17 @@ void World::build_gripper(double width_m)
     }
 }
 
-// The piece-frame axis (0, 1, 2) closest to world z under rotation R.
-static int vertical_axis(const Eigen::Matrix3d &R)
+// The body-frame axis (0, 1, 2) closest to world z, from the third row of
+// the body's rotation (world z in body coordinates).
+static int vertical_axis(const double r2[3])
 {
     int k = 0;
     for (int a = 1; a < 3; a++)
-        if (std::fabs(R(2, a)) > std::fabs(R(2, k))) k = a;
+        if (std::fabs(r2[a]) > std::fabs(r2[k])) k = a;
     return k;
 }
+
+static bool is_pad(int body_id) { return body_id == ID_PAD0 || body_id == ID_PAD1; }
 
 void World::build_pieces()
 {
@@ -451,7 +454,8 @@ void World::build_pieces()
         }
         const int id = (int)body_names_.size();
         body_names_.push_back(std::string("piece:") + spec.piece);
-        pc.full_axis = vertical_axis(spec.goal.linear());
+        const Eigen::Vector3d goal_r2 = spec.goal.linear().row(2).transpose();
+        pc.full_axis = vertical_axis(goal_r2.data());
         Eigen::Vector3d size(edge, edge, edge);
         size[pc.full_axis] = cube;
         for (int c = 0; c < sp->num_cells; c++) {
@@ -607,7 +611,9 @@ void World::near(dGeomID g1, dGeomID g2)
         const int other = t1->body_id == ID_TABLE ? t2->body_id : t1->body_id;
         if (other >= body_first_piece_) {
             const Piece &pc = pieces_[(size_t)(other - body_first_piece_)];
-            if (vertical_axis(body_pose(pc.body).linear()) == pc.full_axis) table_layer_m = 0.5 * params_.piece_shrink_m;
+            const dReal *R = dBodyGetRotation(pc.body);   // 3x4 row-major: row 2 at R[8..10]
+            const double r2[3] = {R[8], R[9], R[10]};
+            if (vertical_axis(r2) == pc.full_axis) table_layer_m = 0.5 * params_.piece_shrink_m;
         }
     }
     for (int k = 0; k < n; k++) {
@@ -677,13 +683,12 @@ void World::merge_and_create_contacts()
         ct.surface.soft_erp = params_.contact_soft_erp;
         const GeomTag *t1 = static_cast<const GeomTag *>(dGeomGetData(c.geom.g1));
         const GeomTag *t2 = static_cast<const GeomTag *>(dGeomGetData(c.geom.g2));
-        const bool pad = t1->body_id == ID_PAD0 || t1->body_id == ID_PAD1 || t2->body_id == ID_PAD0 ||
-                         t2->body_id == ID_PAD1;
+        const bool pad = is_pad(t1->body_id) || is_pad(t2->body_id);
         ct.surface.soft_cfm = pad ? params_.pad_contact_soft_cfm : params_.contact_soft_cfm;
         ct.surface.bounce = 0;
         ct.geom = c.geom;
         if (pad && anchor_.piece >= 0) {
-            const bool pad_is_1 = t1->body_id == ID_PAD0 || t1->body_id == ID_PAD1;
+            const bool pad_is_1 = is_pad(t1->body_id);
             const int side = (pad_is_1 ? t1->body_id : t2->body_id) - ID_PAD0;
             const int other = pad_is_1 ? t2->body_id : t1->body_id;
             if (other == body_first_piece_ + anchor_.piece && anchor_.valid[(size_t)side]) {
