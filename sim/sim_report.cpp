@@ -139,6 +139,7 @@ std::string report_json(World &w, const ReportInfo &info)
     const WorldStats &st = w.stats();
     o += "  \"physics\": {\"contacts_made\": " + std::to_string(st.contacts_made) +
          ", \"contacts_merged\": " + std::to_string(st.contacts_merged) +
+         ", \"contacts_reduced\": " + std::to_string(st.contacts_reduced) +
          ", \"contacts_dropped\": " + std::to_string(st.contacts_dropped) +
          ", \"grip_anchor_slips\": " + std::to_string(st.grip_anchor_slips) +
          ", \"ode_messages\": " + std::to_string(st.ode_messages) + "},\n";

@@ -92,6 +92,7 @@ World::World(const scene::Scene &scene, const WorldParams &params, double grippe
     geoms_.reserve(geom_capacity);
     raw_.resize((size_t)params_.contact_capacity);
     order_.resize((size_t)params_.contact_capacity);
+    patch_.resize((size_t)params_.contact_capacity);
     made_.resize((size_t)params_.contact_capacity);
 
     build_world();
@@ -495,6 +496,13 @@ void World::set_piece_pose(int i, const Eigen::Isometry3d &T_world_piece)
     dBodyEnable(pieces_[i].body);
 }
 
+void World::set_piece_velocity(int i, const Eigen::Vector3d &v_m_s, const Eigen::Vector3d &w_rad_s)
+{
+    dBodySetLinearVel(pieces_[i].body, v_m_s.x(), v_m_s.y(), v_m_s.z());
+    dBodySetAngularVel(pieces_[i].body, w_rad_s.x(), w_rad_s.y(), w_rad_s.z());
+    dBodyEnable(pieces_[i].body);
+}
+
 // ---------------------------------------------------------------- state access
 Eigen::Isometry3d World::piece_pose(int i) const
 {
@@ -635,6 +643,70 @@ void World::near(dGeomID g1, dGeomID g2)
     num_raw_ += n;
 }
 
+void World::reduce_patches(int s, int e)
+{
+    // order_[s, e) are one body pair's contacts. Each pass takes the first
+    // kept, not yet visited one as a patch's seed, gathers the kept contacts
+    // whose normals are within reduce_cos of it, and keeps four of them.
+    // Deterministic: ties go to the earlier contact in order_.
+    for (int i = s; i < e; i++) raw_[(size_t)order_[(size_t)i]].keep &= 1;   // bit 1: visited
+    for (int seed = s; seed < e; seed++) {
+        RawContact &S = raw_[(size_t)order_[(size_t)seed]];
+        if (S.keep != 1) continue;
+        const Eigen::Vector3d n(S.geom.normal[0], S.geom.normal[1], S.geom.normal[2]);
+        int m = 0;
+        for (int i = seed; i < e; i++) {
+            RawContact &C = raw_[(size_t)order_[(size_t)i]];
+            if (C.keep != 1) continue;
+            const double dot = n.dot(Eigen::Vector3d(C.geom.normal[0], C.geom.normal[1], C.geom.normal[2]));
+            if (dot < params_.reduce_cos) continue;
+            C.keep = 3;   // kept, visited
+            patch_[(size_t)m++] = order_[(size_t)i];
+        }
+        if (m <= 4) continue;
+        auto P = [this](int k) {
+            const dReal *p = raw_[(size_t)patch_[(size_t)k]].geom.pos;
+            return Eigen::Vector3d(p[0], p[1], p[2]);
+        };
+        int pick[4] = {0, -1, -1, -1};
+        for (int k = 1; k < m; k++)
+            if (raw_[(size_t)patch_[(size_t)k]].geom.depth > raw_[(size_t)patch_[(size_t)pick[0]]].geom.depth) pick[0] = k;
+        const Eigen::Vector3d a = P(pick[0]);
+        double best = -1;
+        for (int k = 0; k < m; k++) {
+            const double d2 = (P(k) - a).squaredNorm();
+            if (k != pick[0] && d2 > best) { best = d2; pick[1] = k; }
+        }
+        const Eigen::Vector3d b = P(pick[1]);
+        best = -1;
+        for (int k = 0; k < m; k++) {
+            const double t = (b - a).cross(P(k) - a).squaredNorm();
+            if (k != pick[0] && k != pick[1] && t > best) { best = t; pick[2] = k; }
+        }
+        const Eigen::Vector3d c = P(pick[2]);
+        // Area of the convex hull of a, b, c and q in the patch plane: the
+        // largest of the triangle and the three quadrilateral orderings.
+        auto area2 = [&n](const Eigen::Vector3d &p0, const Eigen::Vector3d &p1, const Eigen::Vector3d &p2,
+                          const Eigen::Vector3d &p3) {
+            return std::fabs(n.dot(p0.cross(p1) + p1.cross(p2) + p2.cross(p3) + p3.cross(p0)));
+        };
+        best = -1;
+        for (int k = 0; k < m; k++) {
+            if (k == pick[0] || k == pick[1] || k == pick[2]) continue;
+            const Eigen::Vector3d q = P(k);
+            const double t = std::max({std::fabs(n.dot((b - a).cross(c - a))), area2(a, b, c, q), area2(a, b, q, c),
+                                       area2(a, q, b, c)});
+            if (t > best) { best = t; pick[3] = k; }
+        }
+        for (int k = 0; k < m; k++) {
+            if (k == pick[0] || k == pick[1] || k == pick[2] || k == pick[3]) continue;
+            raw_[(size_t)patch_[(size_t)k]].keep = 2;   // left out, visited
+            stats_.contacts_reduced++;
+        }
+    }
+    for (int i = s; i < e; i++) raw_[(size_t)order_[(size_t)i]].keep &= 1;
+}
+
 void World::merge_and_create_contacts()
 {
     // Duplicate contacts (coincident points, parallel normals, same two bodies;
@@ -671,6 +743,7 @@ void World::merge_and_create_contacts()
                 }
             }
         }
+        if (params_.reduce_contacts && e - s > 4) reduce_patches(s, e);
         s = e;
     }
     for (int i = 0; i < n; i++) {

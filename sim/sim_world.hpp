@@ -65,6 +65,14 @@ struct WorldParams {
     int contacts_per_pair = 4;         // contact points per geom pair (2 lets parts rock)
     double merge_dist_m = 1e-5;        // contacts of one body pair closer than this ... [m]
     double merge_cos = 0.9999;         // ... with normals this parallel are one contact [-]
+    // Contact reduction, as in Bullet's persistent manifolds: of one body
+    // pair's contacts with (nearly) one normal, keep the four that span the
+    // contact patch (deepest, farthest from it, largest triangle, largest
+    // quadrilateral). A piece lying on the table on four cells touches it at
+    // 16 points; the LCP's cost grows with the cube of its rows, and four
+    // points hold it the same (same total normal force and friction bound).
+    bool reduce_contacts = true;
+    double reduce_cos = 0.999;         // normals this parallel belong to one patch [-]
     double max_correcting_vel_m_s = 0; // dWorldSetContactMaxCorrectingVel; 0 = ODE default (unbounded)
     double surface_layer_m = 0.0;      // dWorldSetContactSurfaceLayer [m] (0 as in the notes)
     // --- pieces ---
@@ -153,6 +161,7 @@ struct WorldStats {
     long steps = 0;              // physics steps taken
     long contacts_made = 0;      // contact joints created, all steps
     long contacts_merged = 0;    // duplicate contacts removed by merging, all steps
+    long contacts_reduced = 0;   // contacts left out by the four-point reduction, all steps
     long contacts_dropped = 0;   // contacts beyond contact_capacity, all steps
     long grip_anchor_slips = 0;  // held piece slipped beyond grip_anchor_slip_m on a pad (re-anchored)
     long ode_messages = 0;       // ODE dMessage/dDebug calls (e.g. "LCP internal error")
@@ -204,6 +213,8 @@ public:
     double piece_mass_kg(int i) const { return pieces_[i].mass_kg; }
     // Place piece i at a pose with zero velocity (tests).
     void set_piece_pose(int i, const Eigen::Isometry3d &T_world_piece);
+    // Sets piece i's COM velocity [m/s] and angular velocity [rad/s] (world frame) and wakes it.
+    void set_piece_velocity(int i, const Eigen::Vector3d &v_m_s, const Eigen::Vector3d &w_rad_s);
 
     // Link frame i (0 = base .. 6 = flange) in the world, from the bodies.
     Eigen::Isometry3d link_frame(int i) const;
@@ -240,6 +251,7 @@ private:
         int keep;           // 1 unless merged into another
     };
 
+    void reduce_patches(int s, int e);
     void build_world();
     void build_static();
     void build_arm();
@@ -313,6 +325,7 @@ private:
 
     std::vector<RawContact> raw_;    // capacity contact_capacity
     std::vector<int> order_;         // scratch for merging, same capacity
+    std::vector<int> patch_;         // scratch for the reduction, same capacity
     std::vector<dContact> made_;     // scratch, same capacity
     int num_raw_ = 0;
     std::vector<Eigen::Isometry3d> scratch_pose_;  // per piece, for the monitor

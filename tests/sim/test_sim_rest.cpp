@@ -1,5 +1,6 @@
 // A dropped piece comes to rest on the table and stays put, with and without
-// the sleeping of resting pieces (ODE auto-disable).
+// the sleeping of resting pieces (ODE auto-disable); duplicate contacts are
+// merged; the four-point contact reduction keeps rest and sliding unchanged.
 #include <cmath>
 #include <cstdio>
 
@@ -95,10 +96,62 @@ static void merge_case()
     tap_end();
 }
 
+// Contact reduction: the L lying flat touches the table with 4 cells x 4
+// corners = 16 points; the reduction keeps 4. It must not change how the
+// piece rests, nor how it slides: a piece launched at v0 stops after
+// v0^2 / (2 mu g) (Coulomb friction, the table's normal force being m g
+// however it is spread over the contacts).
+static void reduce_case()
+{
+    tap_begin("a piece lying on four cells: four contacts, same rest and the same slide");
+    const scene::Scene sc = simtest::make_scene(simtest::piece_yaml('L', 0.4, 0.3, 0.015, 0.0, 0.4, 0.3, 0.015, 0.0));
+    const double v0 = 0.2;   // launch speed along x [m/s]
+    double per_step[2] = {0, 0}, z_rest[2] = {0, 0}, slide[2] = {0, 0}, cpu[2] = {0, 0};
+    long reduced[2] = {0, 0};
+    double mu = 0;
+    for (int k = 0; k < 2; k++) {
+        sim::WorldParams p;
+        p.reduce_contacts = k == 1;
+        p.piece_auto_disable = false;  // keep it colliding every step
+        mu = p.contact_mu;
+        sim::World w(sc, p, 0.06);
+        w.step_n(200);
+        const long made0 = w.stats().contacts_made;
+        const double cpu0 = w.stats().step_cpu_s;
+        w.step_n(500);
+        per_step[k] = (double)(w.stats().contacts_made - made0) / 500.0;
+        cpu[k] = w.stats().step_cpu_s - cpu0;
+        z_rest[k] = w.piece_pose(0).translation().z();
+        reduced[k] = w.stats().contacts_reduced;
+        const Eigen::Vector3d x0 = w.piece_pose(0).translation();
+        w.set_piece_velocity(0, Eigen::Vector3d(v0, 0, 0), Eigen::Vector3d::Zero());
+        w.step_n(1000);
+        slide[k] = (w.piece_pose(0).translation() - x0).x();
+        CHECK(w.piece_lin_vel(0).norm() < 1e-3, "%s: still sliding after 1 s at %.3g m/s", k ? "reduced" : "all",
+              w.piece_lin_vel(0).norm());
+        CHECK(w.stats().ode_messages == 0, "%ld ODE messages", w.stats().ode_messages);
+    }
+    const double slide_expect = v0 * v0 / (2.0 * mu * 9.81);
+    CHECK(std::fabs(per_step[0] - 16.0) < 1e-9, "without reduction %.2f contacts per step, expected 16", per_step[0]);
+    CHECK(std::fabs(per_step[1] - 4.0) < 1e-9, "with reduction %.2f contacts per step, expected 4", per_step[1]);
+    CHECK(reduced[0] == 0 && reduced[1] > 0, "contacts_reduced %ld / %ld", reduced[0], reduced[1]);
+    CHECK(std::fabs(z_rest[1] - z_rest[0]) < 1e-6, "rest height %.7f with reduction, %.7f without", z_rest[1],
+          z_rest[0]);
+    for (int k = 0; k < 2; k++)
+        CHECK(std::fabs(slide[k] - slide_expect) < 0.1 * slide_expect, "%s: slid %.4f mm, expected %.4f mm",
+              k ? "reduced" : "all", slide[k] * 1e3, slide_expect * 1e3);
+    printf("# contacts per step %.0f -> %.0f; rest z %.7f / %.7f m; slide %.4f / %.4f mm (v0^2/(2 mu g) = %.4f mm); "
+           "physics cpu %.1f -> %.1f us/step\n",
+           per_step[0], per_step[1], z_rest[0], z_rest[1], slide[0] * 1e3, slide[1] * 1e3, slide_expect * 1e3,
+           cpu[0] / 500 * 1e6, cpu[1] / 500 * 1e6);
+    tap_end();
+}
+
 int main()
 {
     drop_case("dropped piece comes to rest (resting pieces sleep)", true);
     drop_case("dropped piece comes to rest (no sleeping)", false);
     merge_case();
+    reduce_case();
     return tap_done();
 }
