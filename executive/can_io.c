@@ -2,22 +2,14 @@
 #include "can_io.h"
 
 #include <errno.h>
-#include <limits.h>
 #include <poll.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
-#include <sys/ioctl.h>
 #include <sys/socket.h>
-#include <sys/uio.h>
 #include <time.h>
 #include <unistd.h>
 
-#include <linux/can/raw.h>
-
-#ifndef SO_RXQ_OVFL
-#define SO_RXQ_OVFL 40
-#endif
+#include "can/can_link.h"
 
 int64_t can_io_now_ns(void)
 {
@@ -26,82 +18,25 @@ int64_t can_io_now_ns(void)
     return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
 }
 
-/* "fd:N": an inherited, already connected datagram socket that carries
- * whole CAN_MTU frames (one end of a socketpair; tools/dev/replay_local.py).
- * A development link between exactly two programs, not a CAN bus: nothing
- * else hears it. */
-static int adopt_fd(can_io_t *io, const char *num)
-{
-    char *end = NULL;
-    errno = 0;
-    long fd = strtol(num, &end, 10);
-    if (errno != 0 || end == num || *end != '\0' || fd < 0 || fd > INT_MAX) {
-        fprintf(stderr, "executive: --can fd:%s: expected a file descriptor number\n", num);
-        return -1;
-    }
-    int type = 0;
-    socklen_t len = sizeof type;
-    if (getsockopt((int)fd, SOL_SOCKET, SO_TYPE, &type, &len) < 0) {
-        fprintf(stderr, "executive: --can fd:%ld: not a socket: %s\n", fd, strerror(errno));
-        return -1;
-    }
-    if (type != SOCK_SEQPACKET && type != SOCK_DGRAM) {
-        fprintf(stderr, "executive: --can fd:%ld: socket type %d keeps no frame boundaries (need SOCK_SEQPACKET)\n",
-                fd, type);
-        return -1;
-    }
-    io->fd = (int)fd;
-    return 0;
-}
-
+/* The socket itself (interface or inherited fd:N link) is msgs/can/can_link. */
 int can_io_open(can_io_t *io, const char *ifname)
 {
     memset(io, 0, sizeof *io);
     io->fd = -1;
     if (strlen(ifname) >= sizeof io->ifname) {
-        fprintf(stderr, "executive: CAN interface name too long: %s\n", ifname);
+        fprintf(stderr, "executive: --can %s: name too long (at most %zu characters)\n", ifname,
+                sizeof io->ifname - 1);
         return -1;
     }
     strcpy(io->ifname, ifname);
-    if (strncmp(ifname, "fd:", 3) == 0) return adopt_fd(io, ifname + 3);
-    int fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
-    if (fd < 0) {
-        fprintf(stderr, "executive: socket(PF_CAN, SOCK_RAW, CAN_RAW): %s\n", strerror(errno));
+    const can_link_opts_t opts = {.rcvbuf_bytes = CAN_IO_RCVBUF_BYTES, .rxq_ovfl = 1};
+    can_link_t link;
+    char why[CAN_LINK_WHY_BYTES];
+    if (can_link_open(ifname, &opts, &link, why, sizeof why) != 0) {
+        fprintf(stderr, "executive: --can %s\n", why);
         return -1;
     }
-    struct ifreq ifr;
-    memset(&ifr, 0, sizeof ifr);
-    strncpy(ifr.ifr_name, ifname, sizeof ifr.ifr_name - 1);
-    if (ioctl(fd, SIOCGIFINDEX, &ifr) < 0) {
-        fprintf(stderr, "executive: SIOCGIFINDEX %s: %s\n", ifname, strerror(errno));
-        close(fd);
-        return -1;
-    }
-    int rcvbuf = CAN_IO_RCVBUF_BYTES;
-    if (setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &rcvbuf, sizeof rcvbuf) < 0) {
-        /* Without CAP_NET_ADMIN: the normal option, capped by rmem_max. */
-        if (setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf) < 0) {
-            fprintf(stderr, "executive: setsockopt SO_RCVBUF on %s: %s\n", ifname, strerror(errno));
-            close(fd);
-            return -1;
-        }
-    }
-    int one = 1;
-    if (setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &one, sizeof one) < 0) {
-        fprintf(stderr, "executive: setsockopt SO_RXQ_OVFL on %s: %s\n", ifname, strerror(errno));
-        close(fd);
-        return -1;
-    }
-    struct sockaddr_can addr;
-    memset(&addr, 0, sizeof addr);
-    addr.can_family = AF_CAN;
-    addr.can_ifindex = ifr.ifr_ifindex;
-    if (bind(fd, (struct sockaddr *)&addr, sizeof addr) < 0) {
-        fprintf(stderr, "executive: bind CAN socket to %s: %s\n", ifname, strerror(errno));
-        close(fd);
-        return -1;
-    }
-    io->fd = fd;
+    io->fd = link.fd;
     return 0;
 }
 
@@ -206,38 +141,19 @@ int can_io_poll(can_io_t *io, int timeout_ms)
             if (pr == 0) return processed;
         }
         struct can_frame frame;
-        struct iovec iov = {.iov_base = &frame, .iov_len = sizeof frame};
-        char ctrl[CMSG_SPACE(sizeof(uint32_t))];
-        struct msghdr msg;
-        memset(&msg, 0, sizeof msg);
-        msg.msg_iov = &iov;
-        msg.msg_iovlen = 1;
-        msg.msg_control = ctrl;
-        msg.msg_controllen = sizeof ctrl;
-        ssize_t n = recvmsg(io->fd, &msg, MSG_DONTWAIT);
-        if (n < 0) {
-            if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return processed;
-            /* fd: link: a peer that closed with frames unread makes the kernel report
-             * ECONNRESET once, before the frames still queued here: read on, end of
-             * file follows. (A CAN socket does not report it.) */
-            if (errno == ECONNRESET) continue;
-            fprintf(stderr, "executive: recvmsg CAN socket %s: %s\n", io->ifname, strerror(errno));
-            return -1;
-        }
-        if (n == 0) {   /* a CAN socket never reads 0 bytes; an fd: link does when the peer closed it */
-            fprintf(stderr, "executive: recvmsg %s: the other end closed the link\n", io->ifname);
+        uint32_t drops = (uint32_t)io->rx_overflow;
+        char why[CAN_LINK_WHY_BYTES];
+        can_link_rx_t r = can_link_recv(io->fd, io->ifname, &frame, &drops, why, sizeof why);
+        if (r == CAN_LINK_RX_NONE) return processed;
+        if (r == CAN_LINK_RX_RESET) continue;   /* fd link: the queued frames follow */
+        if (r < 0) {
+            fprintf(stderr, "executive: --can %s\n", why);
             return -1;
         }
         io->rx_frames++;
         processed++;
-        for (struct cmsghdr *c = CMSG_FIRSTHDR(&msg); c != NULL; c = CMSG_NXTHDR(&msg, c)) {
-            if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
-                uint32_t drops;
-                memcpy(&drops, CMSG_DATA(c), sizeof drops);
-                io->rx_overflow = drops;   /* the kernel's running count for this socket */
-            }
-        }
-        if (n != (ssize_t)CAN_MTU) {   /* a CAN FD or truncated frame: not this protocol */
+        io->rx_overflow = drops;   /* the kernel's running count for this socket */
+        if (r == CAN_LINK_RX_BAD_SIZE) {   /* a CAN FD or truncated frame: not this protocol */
             io->rx_rejected++;
             continue;
         }

@@ -1,7 +1,7 @@
-/* SocketCAN side of the executive: one CAN_RAW socket, the protocol of
- * msgs/CAN_PROTOCOL.md through the msgs/can codec, feedback assembly by SYNC
- * counter, heartbeats and emergencies of the other nodes. Every syscall is
- * checked and reported with its context; storage is fixed. */
+/* SocketCAN side of the executive: one CAN link (msgs/can/can_link), the
+ * protocol of msgs/CAN_PROTOCOL.md through the msgs/can codec, feedback
+ * assembly by SYNC counter, heartbeats and emergencies of the other nodes.
+ * Every syscall is checked and reported with its context; storage is fixed. */
 #ifndef EXEC_CAN_IO_H
 #define EXEC_CAN_IO_H
 
@@ -28,8 +28,8 @@ typedef struct {
 } can_io_node_t;
 
 typedef struct {
-    int fd;                          /* CAN_RAW socket, -1 when closed */
-    char ifname[IF_NAMESIZE];        /* interface name */
+    int fd;                          /* CAN_RAW socket or fd: link, -1 when closed */
+    char ifname[IF_NAMESIZE];        /* --can SPEC: interface name or fd:N */
 
     /* feedback assembly */
     uint8_t part_mask;               /* CAN_IO_FB_* frames of the set being assembled */
@@ -54,7 +54,9 @@ typedef struct {
     int64_t tx_frames;               /* frames sent [count] */
 } can_io_t;
 
-/* Open and bind a CAN_RAW socket on ifname. Returns 0 or -1 (reported). */
+/* Open the link `--can ifname` names: a CAN_RAW socket bound to the
+ * interface, or an inherited fd:N link (msgs/can/can_link.h, shared with the
+ * sim and tools/canfault). Returns 0 or -1 (reported). */
 int can_io_open(can_io_t *io, const char *ifname);
 void can_io_close(can_io_t *io);
 

@@ -4,6 +4,7 @@
 #   #include "lcmtypes/ur5e_msgs_joint_state_t.h"   C types    (link $(LIB_LCMTYPES) + lcm)
 #   #include "ur5e_msgs/joint_state_t.hpp"          C++ types  (header only; link lcm)
 #   #include "can/ur5e_can.h"                       CAN codec  (link $(LIB_CANPROTO))
+#   #include "can/can_link.h"                       --can SPEC socket + frame read (same lib)
 #   $(call objs,SRCS): | $(LCM_GEN_STAMP)           order your objects after lcm-gen
 #   $(LCM_JAR)                                      build/java/ur5e_msgs.jar for lcm-spy
 # -Imsgs (codec) and -I$(GEN)/cpp (C++ LCM types) are added to every compile.
@@ -55,8 +56,10 @@ $(LCM_JAR): $(LCM_GEN_STAMP)
 	jar cf $@.tmp -C $(LCM_JAVA_CLASSES) .
 	@mv $@.tmp $@
 
-# CAN protocol codec (C11, no allocation), used by the executive and the sim.
-CANPROTO_SRCS := msgs/can/ur5e_can.c
+# CAN protocol codec and the CAN link (a --can SPEC opened, one frame read;
+# msgs/can/can_link.h), C11, no allocation, used by the executive, the sim and
+# tools/canfault.
+CANPROTO_SRCS := msgs/can/ur5e_can.c msgs/can/can_link.c
 LIB_CANPROTO  := $(LIBDIR)/libcanproto.a
 
 $(LIB_CANPROTO): $(call objs,$(CANPROTO_SRCS))

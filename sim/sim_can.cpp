@@ -1,23 +1,13 @@
 #include "sim_can.hpp"
 
 #include <errno.h>
-#include <net/if.h>
 #include <poll.h>
 #include <string.h>
-#include <sys/ioctl.h>
-#include <sys/socket.h>
-#include <sys/uio.h>
 #include <unistd.h>
 
-#include <linux/can/raw.h>
-
-#include <climits>
 #include <cstdio>
-#include <cstdlib>
 
-#ifndef SO_RXQ_OVFL
-#define SO_RXQ_OVFL 40
-#endif
+#include "can/can_link.h"
 
 namespace sim {
 
@@ -33,111 +23,38 @@ void CanSocket::close()
     }
 }
 
+// The socket itself (interface or inherited fd:N link) is msgs/can/can_link,
+// shared with the executive and tools/canfault.
 std::string CanSocket::open(const std::string &ifname, int rcvbuf_bytes)
 {
+    close();
     ifname_ = ifname;
-    // "fd:N": an inherited, connected SOCK_SEQPACKET socket carrying whole
-    // CAN_MTU frames (one end of a socketpair; tools/dev/replay_local.py). A
-    // development link between two programs, not a bus.
-    if (ifname.compare(0, 3, "fd:") == 0) {
-        const std::string num = ifname.substr(3);
-        char *end = nullptr;
-        errno = 0;
-        const long fd = std::strtol(num.c_str(), &end, 10);
-        if (errno != 0 || num.empty() || *end != '\0' || fd < 0 || fd > INT_MAX)
-            return "--can " + ifname + ": expected fd:N with N a file descriptor number";
-        int type = 0;
-        socklen_t len = sizeof type;
-        if (getsockopt((int)fd, SOL_SOCKET, SO_TYPE, &type, &len) < 0) return syserr("--can " + ifname + ": getsockopt(SO_TYPE)");
-        if (type != SOCK_SEQPACKET && type != SOCK_DGRAM)
-            return "--can " + ifname + ": socket type " + std::to_string(type) + " keeps no frame boundaries (need SOCK_SEQPACKET)";
-        len = sizeof rcvbuf_;
-        if (getsockopt((int)fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf_, &len) < 0) return syserr("getsockopt(SO_RCVBUF)");
-        fd_ = (int)fd;
-        return "";
-    }
-    if (ifname.empty() || ifname.size() >= IFNAMSIZ) return "--can " + ifname + ": interface name empty or too long";
-    fd_ = socket(PF_CAN, SOCK_RAW, CAN_RAW);
-    if (fd_ < 0) return syserr("socket(PF_CAN, SOCK_RAW, CAN_RAW)");
-    struct ifreq ifr;
-    memset(&ifr, 0, sizeof ifr);
-    memcpy(ifr.ifr_name, ifname.c_str(), ifname.size());
-    if (ioctl(fd_, SIOCGIFINDEX, &ifr) < 0) {
-        const std::string e = syserr("ioctl(SIOCGIFINDEX, " + ifname + ")");
-        close();
-        return e;
-    }
-    // Receive buffer: vcan has no flow control, a full buffer drops silently.
-    if (setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &rcvbuf_bytes, sizeof rcvbuf_bytes) < 0) {
-        const int e = errno;
-        if (setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf_bytes, sizeof rcvbuf_bytes) < 0) {
-            const std::string m = syserr("setsockopt(SO_RCVBUF)");
-            close();
-            return m;
-        }
+    const can_link_opts_t opts = {rcvbuf_bytes, 1};
+    can_link_t link;
+    char why[CAN_LINK_WHY_BYTES];
+    if (can_link_open(ifname.c_str(), &opts, &link, why, sizeof why) != 0) return std::string("--can ") + why;
+    if (link.kind == CAN_LINK_KIND_RAW && !link.rcvbuf_forced)
         fprintf(stderr, "sim: warning: SO_RCVBUFFORCE: %s; used SO_RCVBUF (capped by net.core.rmem_max)\n",
-                strerror(e));
-    }
-    socklen_t len = sizeof rcvbuf_;
-    if (getsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf_, &len) < 0) {
-        const std::string m = syserr("getsockopt(SO_RCVBUF)");
-        close();
-        return m;
-    }
-    const int one = 1;
-    if (setsockopt(fd_, SOL_SOCKET, SO_RXQ_OVFL, &one, sizeof one) < 0) {
-        const std::string m = syserr("setsockopt(SO_RXQ_OVFL)");
-        close();
-        return m;
-    }
-    struct sockaddr_can addr;
-    memset(&addr, 0, sizeof addr);
-    addr.can_family = AF_CAN;
-    addr.can_ifindex = ifr.ifr_ifindex;
-    if (bind(fd_, (struct sockaddr *)&addr, sizeof addr) < 0) {
-        const std::string m = syserr("bind(" + ifname + ")");
-        close();
-        return m;
-    }
+                strerror(link.rcvbuf_force_errno));
+    fd_ = link.fd;
+    rcvbuf_ = link.rcvbuf_bytes;
     return "";
 }
 
 int CanSocket::recv(struct can_frame *f, std::string *err)
 {
     for (;;) {
-        struct iovec iov;
-        iov.iov_base = f;
-        iov.iov_len = sizeof *f;
-        char ctrl[CMSG_SPACE(sizeof(uint32_t))];
-        struct msghdr msg;
-        memset(&msg, 0, sizeof msg);
-        msg.msg_iov = &iov;
-        msg.msg_iovlen = 1;
-        msg.msg_control = ctrl;
-        msg.msg_controllen = sizeof ctrl;
-        const ssize_t n = recvmsg(fd_, &msg, MSG_DONTWAIT);
-        if (n < 0) {
-            if (errno == EAGAIN || errno == EWOULDBLOCK) return 0;
-            if (errno == EINTR) return 0;
-            // fd: link: a peer that closed with frames unread makes the kernel
-            // report ECONNRESET once, before the frames still queued here (its
-            // last heartbeat among them): read on, end of file follows.
-            if (errno == ECONNRESET) continue;
-            if (err) *err = syserr("recvmsg(" + ifname_ + ")");
-            return -1;
+        char why[CAN_LINK_WHY_BYTES];
+        switch (can_link_recv(fd_, ifname_.c_str(), f, &dropped_, why, sizeof why)) {
+        case CAN_LINK_RX_FRAME: return 1;
+        case CAN_LINK_RX_NONE: return 0;
+        case CAN_LINK_RX_RESET: continue;                 // fd link: the queued frames follow
+        case CAN_LINK_RX_BAD_SIZE: bad_size_++; continue;  // not a classic CAN frame: skip it
+        case CAN_LINK_RX_CLOSED:
+        case CAN_LINK_RX_ERROR: break;
         }
-        if (n == 0) {   // a CAN socket never reads 0 bytes; an fd: link does when the peer closed it
-            if (err) *err = "recvmsg(" + ifname_ + "): the other end closed the link";
-            return -1;
-        }
-        for (struct cmsghdr *c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c))
-            if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof(uint32_t)))
-                memcpy(&dropped_, CMSG_DATA(c), sizeof(uint32_t));
-        if ((size_t)n != CAN_MTU || (msg.msg_flags & MSG_TRUNC)) {
-            bad_size_++;
-            continue;  // not a classic CAN frame: skip it
-        }
-        return 1;
+        if (err) *err = std::string("--can ") + why;
+        return -1;
     }
 }
 

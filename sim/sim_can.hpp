@@ -1,7 +1,8 @@
-// SocketCAN raw socket for the sim's nodes: every syscall checked and
-// reported with its context (can-utils style), received sizes compared with
-// CAN_MTU, a large receive buffer (SO_RCVBUFFORCE) and kernel drop counting
-// (SO_RXQ_OVFL).
+// The sim's nodes' CAN link: the socket is opened and read by the shared
+// msgs/can/can_link (a CAN_RAW socket on an interface, or an inherited fd:N
+// link; every syscall checked, received sizes compared with CAN_MTU, a large
+// receive buffer with SO_RCVBUFFORCE, kernel drop counting with SO_RXQ_OVFL).
+// This class adds the sim's counters and the send side.
 #pragma once
 
 #include <linux/can.h>
@@ -20,15 +21,18 @@ public:
     CanSocket(const CanSocket &) = delete;
     CanSocket &operator=(const CanSocket &) = delete;
 
-    // Opens and binds a CAN_RAW socket on ifname. rcvbuf_bytes is asked with
-    // SO_RCVBUFFORCE (needs CAP_NET_ADMIN), else SO_RCVBUF (a warning names
-    // the size obtained). Returns "" or an error naming the call.
+    // Opens the link `--can ifname` names (an interface or fd:N, see
+    // can_link.h). On an interface rcvbuf_bytes is asked with SO_RCVBUFFORCE
+    // (needs CAP_NET_ADMIN), else SO_RCVBUF (with a warning on stderr).
+    // Returns "" or "--can SPEC: CALL: why".
     std::string open(const std::string &ifname, int rcvbuf_bytes);
     void close();
     int fd() const { return fd_; }
 
-    // Non-blocking: 1 = a frame in *f, 0 = nothing queued, -1 = error (in *err).
-    // Frames of any other size than CAN_MTU are counted and skipped.
+    // Non-blocking: 1 = a frame in *f, 0 = nothing queued, -1 = error or the
+    // fd link's peer closed it (in *err). Frames of any other size than
+    // CAN_MTU are counted and skipped; an fd link's one ECONNRESET is read
+    // past.
     int recv(struct can_frame *f, std::string *err);
     // 0 or -errno. Waits up to 10 ms for room once when the queue is full.
     int send(const struct can_frame &frame) override;

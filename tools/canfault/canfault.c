@@ -4,7 +4,9 @@
  *
  * Forwards every classic CAN frame received on IFACE_A to IFACE_B and back
  * (two CAN_RAW sockets; a socket never receives its own frames, so nothing
- * loops). Faults apply to the frames selected by --dir and --ids, starting
+ * loops). Either side may also be fd:N, an inherited socketpair end (the
+ * shared link of msgs/can/can_link.h), so the gateway runs without a bus in a
+ * test. Faults apply to the frames selected by --dir and --ids, starting
  * after the trigger (--after-id/--after-count), each with a probability drawn
  * from one seeded RNG (xorshift64*: same seed and same frame sequence, same
  * faults):
@@ -27,7 +29,9 @@
  * start after the N-th frame with ID --after-id has passed (in either
  * direction; default: at once). --seed N (default 1). --stats FILE: the
  * counters as key=value lines at exit (written to FILE.tmp, renamed); they are
- * also printed on stderr. --ready FILE: created once both sockets are bound.
+ * also printed on stderr. DIR_rx_dropped_kernel counts the frames the kernel
+ * dropped from the gateway's own receive buffer (SO_RXQ_OVFL): faults nobody
+ * asked for. --ready FILE: created once both sockets are bound.
  * --trigger-file FILE: created when the trigger fires (lets a test act on a
  * process at a deterministic point of a lockstep run).
  * Ends on SIGINT/SIGTERM (the handler only sets a flag).
@@ -36,20 +40,18 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <inttypes.h>
-#include <net/if.h>
 #include <poll.h>
 #include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/ioctl.h>
-#include <sys/socket.h>
 #include <time.h>
 #include <unistd.h>
 
 #include <linux/can.h>
-#include <linux/can/raw.h>
+
+#include "can/can_link.h"
 
 #define CANFAULT_MAX_ID_RANGES 32        /* entries of --ids */
 #define CANFAULT_QUEUE_CAP     8192      /* frames queued per direction during a stall */
@@ -85,6 +87,7 @@ typedef struct {
 
 typedef struct {
     int64_t rx, forwarded, dropped, duplicated, reordered, bad_dlc, injected, stalled, queue_overflow, rejected_size;
+    uint32_t rx_dropped_kernel;          /* frames the kernel dropped before we read them (SO_RXQ_OVFL) */
 } dir_stats_t;
 
 typedef struct {
@@ -129,43 +132,18 @@ static double rng_uniform(gateway_t *g)
 
 static int chance(gateway_t *g, double pct) { return pct > 0 && rng_uniform(g) * 100.0 < pct; }
 
-static int open_can(const char *ifname)
+/* The socket of one side: msgs/can/can_link (an interface, or an inherited
+ * fd:N link for a test without a bus). Returns the fd or -1 (reported). */
+static int open_can(const char *opt, const char *ifname)
 {
-    int fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
-    if (fd < 0) {
-        fprintf(stderr, "canfault: socket(PF_CAN, SOCK_RAW, CAN_RAW): %s\n", strerror(errno));
+    const can_link_opts_t lo = {.rcvbuf_bytes = CANFAULT_RCVBUF_BYTES, .rxq_ovfl = 1};
+    can_link_t link;
+    char why[CAN_LINK_WHY_BYTES];
+    if (can_link_open(ifname, &lo, &link, why, sizeof why) != 0) {
+        fprintf(stderr, "canfault: %s %s\n", opt, why);
         return -1;
     }
-    struct ifreq ifr;
-    memset(&ifr, 0, sizeof ifr);
-    if (strlen(ifname) >= sizeof ifr.ifr_name) {
-        fprintf(stderr, "canfault: interface name too long: %s\n", ifname);
-        close(fd);
-        return -1;
-    }
-    strcpy(ifr.ifr_name, ifname);
-    if (ioctl(fd, SIOCGIFINDEX, &ifr) < 0) {
-        fprintf(stderr, "canfault: SIOCGIFINDEX %s: %s\n", ifname, strerror(errno));
-        close(fd);
-        return -1;
-    }
-    int rcvbuf = CANFAULT_RCVBUF_BYTES;
-    if (setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &rcvbuf, sizeof rcvbuf) < 0 &&
-        setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf) < 0) {
-        fprintf(stderr, "canfault: setsockopt SO_RCVBUF on %s: %s\n", ifname, strerror(errno));
-        close(fd);
-        return -1;
-    }
-    struct sockaddr_can addr;
-    memset(&addr, 0, sizeof addr);
-    addr.can_family = AF_CAN;
-    addr.can_ifindex = ifr.ifr_ifindex;
-    if (bind(fd, (struct sockaddr *)&addr, sizeof addr) < 0) {
-        fprintf(stderr, "canfault: bind to %s: %s\n", ifname, strerror(errno));
-        close(fd);
-        return -1;
-    }
-    return fd;
+    return link.fd;
 }
 
 /* Write to the destination of direction d (the other direction's socket). */
@@ -345,10 +323,12 @@ static int write_stats(const gateway_t *g, const options_t *o)
         len += snprintf(buf + len, sizeof buf - (size_t)len,
                         "%s_rx=%" PRId64 "\n%s_forwarded=%" PRId64 "\n%s_dropped=%" PRId64 "\n%s_duplicated=%" PRId64
                         "\n%s_reordered=%" PRId64 "\n%s_bad_dlc=%" PRId64 "\n%s_injected=%" PRId64
-                        "\n%s_stalled=%" PRId64 "\n%s_queue_overflow=%" PRId64 "\n%s_rejected_size=%" PRId64 "\n",
+                        "\n%s_stalled=%" PRId64 "\n%s_queue_overflow=%" PRId64 "\n%s_rejected_size=%" PRId64
+                        "\n%s_rx_dropped_kernel=%" PRIu32 "\n",
                         dir_names[d], s->rx, dir_names[d], s->forwarded, dir_names[d], s->dropped, dir_names[d],
                         s->duplicated, dir_names[d], s->reordered, dir_names[d], s->bad_dlc, dir_names[d], s->injected,
-                        dir_names[d], s->stalled, dir_names[d], s->queue_overflow, dir_names[d], s->rejected_size);
+                        dir_names[d], s->stalled, dir_names[d], s->queue_overflow, dir_names[d], s->rejected_size,
+                        dir_names[d], s->rx_dropped_kernel);
     }
     if (len >= (int)sizeof buf) len = (int)sizeof buf - 1;
     fputs(buf, stderr);
@@ -553,9 +533,9 @@ int main(int argc, char **argv)
         fprintf(stderr, "canfault: sigaction: %s\n", strerror(errno));
         return 1;
     }
-    g->fd[DIR_A2B] = open_can(o.ifname[DIR_A2B]);
+    g->fd[DIR_A2B] = open_can("-a", o.ifname[DIR_A2B]);
     if (g->fd[DIR_A2B] < 0) return 1;
-    g->fd[DIR_B2A] = open_can(o.ifname[DIR_B2A]);
+    g->fd[DIR_B2A] = open_can("-b", o.ifname[DIR_B2A]);
     if (g->fd[DIR_B2A] < 0) {
         close(g->fd[DIR_A2B]);
         return 1;
@@ -590,14 +570,16 @@ int main(int argc, char **argv)
             /* Bounded drain per wake-up so that one side cannot starve the other. */
             for (int k = 0; k < 64; k++) {
                 struct can_frame f;
-                ssize_t n = recv(g->fd[d], &f, sizeof f, MSG_DONTWAIT);
-                if (n < 0) {
-                    if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) break;
-                    fprintf(stderr, "canfault: recv on %s: %s\n", o.ifname[d], strerror(errno));
+                char why[CAN_LINK_WHY_BYTES];
+                can_link_rx_t r = can_link_recv(g->fd[d], o.ifname[d], &f, &g->st[d].rx_dropped_kernel, why, sizeof why);
+                if (r == CAN_LINK_RX_NONE) break;
+                if (r == CAN_LINK_RX_RESET) continue;   /* fd link: the queued frames follow */
+                if (r < 0) {
+                    fprintf(stderr, "canfault: %s %s\n", d == DIR_A2B ? "-a" : "-b", why);
                     rc = 1;
                     break;
                 }
-                if (n != (ssize_t)CAN_MTU) {   /* CAN FD or truncated: not forwarded */
+                if (r == CAN_LINK_RX_BAD_SIZE) {   /* CAN FD or truncated: not forwarded */
                     g->st[d].rejected_size++;
                     continue;
                 }
