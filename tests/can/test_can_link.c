@@ -9,10 +9,13 @@
  *  - an interface name: on a kernel without CAN (this host) socket() fails
  *    with EAFNOSUPPORT and the reason names the interface; where CAN exists a
  *    missing interface fails in SIOCGIFINDEX. Which of the two applies is
- *    probed here with socket() itself. */
+ *    probed here with socket() itself;
+ *  - with CAN_LINK_TEST_IFACE set (a real vcan, e.g. in tools/vm/run.sh): an
+ *    overrun counted by SO_RXQ_OVFL through can_link_recv. */
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -231,10 +234,87 @@ static void test_can_raw(void)
     tap_end();
 }
 
+/* On a real interface (CAN_LINK_TEST_IFACE=vcan0, as root, e.g. inside
+ * tools/vm/run.sh): a small receive buffer overrun by a second socket's
+ * burst. Every frame is either read, whole and in order, or counted by the
+ * kernel in SO_RXQ_OVFL: read + dropped == sent, and the gaps in the
+ * sequence numbers read equal the drop count. */
+#define RAW_BURST_FRAMES 2000   /* more than a 4 KiB buffer holds */
+static void test_can_raw_overrun(const char *iface)
+{
+    tap_begin("can_link: CAN_RAW on a real interface: an overrun is counted by SO_RXQ_OVFL, read + dropped = sent");
+    const can_link_opts_t small = {.rcvbuf_bytes = 4096, .rxq_ovfl = 1};
+    can_link_t rx, tx;
+    char why[CAN_LINK_WHY_BYTES];
+    CHECK(can_link_open(iface, &small, &rx, why, sizeof why) == 0, "open rx: %s", why);
+    CHECK(rx.kind == CAN_LINK_KIND_RAW && rx.rcvbuf_forced, "kind %d forced %d (errno %d)", (int)rx.kind,
+          rx.rcvbuf_forced, rx.rcvbuf_force_errno);
+    CHECK(can_link_open(iface, NULL, &tx, why, sizeof why) == 0, "open tx: %s", why);
+    int sent = 0, tx_waits = 0;
+    while (sent < RAW_BURST_FRAMES && rx.fd >= 0 && tx.fd >= 0 && tx_waits < 100000) {
+        struct can_frame f;
+        memset(&f, 0, sizeof f);
+        f.can_id = 0x123;
+        f.can_dlc = 4;
+        memcpy(f.data, &sent, sizeof sent);
+        ssize_t n = write(tx.fd, &f, CAN_MTU);
+        if (n == (ssize_t)CAN_MTU) {
+            sent++;
+        } else if (n < 0 && errno == ENOBUFS) {   /* the sender's queue is full: wait, send the same again */
+            tx_waits++;
+            usleep(100);
+        } else {
+            CHECK(0, "write: %s", n < 0 ? strerror(errno) : "short write");
+            break;
+        }
+    }
+    /* The kernel stamps each frame with the drop count at the time it was
+     * queued: the frames that fitted carry 0, so one more frame after the
+     * drain brings the total. */
+    int got = 0, gaps = 0, last = -1, bad = 0, marker = 0;
+    uint32_t drops = 0;
+    for (int k = 0; k < 4 * RAW_BURST_FRAMES && rx.fd >= 0; k++) {
+        struct can_frame f;
+        int r = can_link_recv(rx.fd, iface, &f, &drops, why, sizeof why);
+        if (r == CAN_LINK_RX_NONE) {
+            if (marker++ > 0) break;
+            struct can_frame m;
+            memset(&m, 0, sizeof m);
+            m.can_id = 0x124;
+            CHECK(write(tx.fd, &m, CAN_MTU) == (ssize_t)CAN_MTU, "marker write: %s", strerror(errno));
+            continue;
+        }
+        if (r != CAN_LINK_RX_FRAME) {
+            bad++;
+            continue;
+        }
+        if (f.can_id == 0x124) continue;
+        int seq;
+        memcpy(&seq, f.data, sizeof seq);
+        if (seq <= last) bad++;
+        gaps += seq - last - 1;
+        last = seq;
+        got++;
+    }
+    gaps += (sent - 1) - last;   /* a dropped tail */
+    printf("# %s: rcvbuf %d bytes, sent %d, read %d, SO_RXQ_OVFL %u, sequence gaps %d\n", iface, rx.rcvbuf_bytes, sent,
+           got, (unsigned)drops, gaps);
+    CHECK(sent == RAW_BURST_FRAMES && bad == 0, "sent %d, %d bad reads", sent, bad);
+    CHECK(gaps > 0, "no overrun: the test did not test the counter (read %d)", got);
+    CHECK(got + (int)drops == sent && gaps == (int)drops, "read %d + dropped %u != sent %d, or gaps %d", got,
+          (unsigned)drops, sent, gaps);
+    if (rx.fd >= 0) close(rx.fd);
+    if (tx.fd >= 0) close(tx.fd);
+    tap_end();
+}
+
 int main(void)
 {
     test_fd_link();
     test_bad_specs();
     test_can_raw();
+    const char *iface = getenv("CAN_LINK_TEST_IFACE");
+    if (iface != NULL && iface[0] != '\0') test_can_raw_overrun(iface);
+    else printf("# CAN_LINK_TEST_IFACE not set: the overrun case on a real interface is not run\n");
     return tap_done();
 }
