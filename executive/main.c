@@ -6,6 +6,7 @@
  *                                            EXEC_LOCKSTEP_HEARTBEAT_TIMEOUT_MS in lockstep)
  *             [--speed-scale F]   0 < F <= 1, default 1: joint segments with velocity limits x F and
  *                                 acceleration limits x F^2, lines at speed x F (exec_core_init_scaled)
+ *             [--latency-out FILE] loop timing histograms as JSON at exit (run.h)
  * Exit status: 0 done, 1 fault or set-up failure, 2 bad plan or usage, 3 e-stop. */
 #include <errno.h>
 #include <math.h>
@@ -25,10 +26,14 @@ static void usage(FILE *f)
             "       executive --can IFACE PLAN [--rate HZ] [--lockstep] [--realtime-priority enforce|try|off]\n"
             "                 [--lcm URL | --no-lcm] [--feedback-timeout-ms MS] [--recorder PATH]\n"
             "                 [--telemetry-every N] [--heartbeat-timeout-ms MS] [--speed-scale F]\n"
+            "                 [--latency-out FILE]\n"
             "  --speed-scale F  0 < F <= 1 (default 1), like a teach pendant's speed slider: joint\n"
             "                   segments planned with velocity limits x F and acceleration limits x F^2,\n"
             "                   line segments at speed x F (same paths, 1/F times as long); grips\n"
-            "                   unchanged; the limit layer still checks the full limits\n");
+            "                   unchanged; the limit layer still checks the full limits\n"
+            "  --latency-out FILE  at exit (also after a fault) write the loop's timing as JSON: wake-up\n"
+            "                   latency histogram (1 us bins to 20 ms; lockstep: the feedback wait\n"
+            "                   instead), missed deadlines, compute time per segment kind (run.h)\n");
 }
 
 static int parse_double(const char *opt, const char *s, double lo, double hi, double *out)
@@ -66,7 +71,8 @@ int main(int argc, char **argv)
                          .recorder_path = default_recorder,
                          .telemetry_every = 0,        /* 0: per mode, see below */
                          .heartbeat_timeout_ms = 0,   /* 0: per mode, see below */
-                         .speed_scale = 1.0};
+                         .speed_scale = 1.0,
+                         .latency_out_path = NULL};
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int has_val = i + 1 < argc;
@@ -105,6 +111,8 @@ int main(int argc, char **argv)
                 return EXEC_EXIT_BAD_INPUT;
             }
             opt.speed_scale = v;
+        } else if (strcmp(a, "--latency-out") == 0 && has_val) {
+            opt.latency_out_path = argv[++i];
         } else if (strcmp(a, "--telemetry-every") == 0 && has_val) {
             if (parse_double(a, argv[++i], 1, 1000000, &v) != 0) return EXEC_EXIT_BAD_INPUT;
             opt.telemetry_every = (int)v;

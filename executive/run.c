@@ -9,6 +9,7 @@
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
@@ -40,6 +41,166 @@ typedef struct {
     int64_t feedback_missing_ticks;              /* ticks without a new feedback set [count] */
     int64_t feedback_missing_run_max;            /* longest run of them while started (real time: the fault is at EXEC_FEEDBACK_MAX_MISSING_TICKS) [count] */
 } timing_stats_t;
+
+/* ---- --latency-out: histograms of the loop (static storage, a few increments per tick) ----
+ * Wake-up latency (real time): actual minus planned wake-up time of the
+ * clock_nanosleep(TIMER_ABSTIME) that paces the tick. In lockstep the same
+ * histogram holds the wait for the feedback to the last SYNC instead (labelled
+ * so in the file). Compute time: from the wake-up (real time) or the feedback's
+ * arrival (lockstep) to the end of the send (setpoints + SYNC), by the kind of
+ * segment the tick started in. */
+#define LAT_HIST_BIN_NS 1000LL          /* latency bin width [ns] (1 us) */
+#define LAT_HIST_BINS 20000             /* 1 us bins over [0, 20 ms); later samples are counted as overflow */
+#define COMPUTE_HIST_BIN_NS 100LL       /* compute-time bin width [ns] (0.1 us) */
+#define COMPUTE_HIST_BINS 20000         /* 0.1 us bins over [0, 2 ms); longer ticks are counted as overflow */
+
+enum { TICK_KIND_JOINT = 0, TICK_KIND_LINE, TICK_KIND_GRIP, TICK_KIND_IDLE, TICK_KINDS };
+/* idle: not RUNNING (INIT, READY, PAUSED, the hold after DONE / FAULT / ESTOP) or on an event segment (pick, place) */
+static const char *const TICK_KIND_NAMES[TICK_KINDS] = {"joint", "line", "grip", "idle"};
+
+typedef struct {
+    uint32_t *bins;      /* [count] per bin: static storage of nbins (saturates at UINT32_MAX) */
+    int nbins;           /* number of bins */
+    int64_t bin_ns;      /* bin width [ns] */
+    int64_t n;           /* samples [count] */
+    int64_t overflow;    /* samples >= nbins * bin_ns, not in any bin [count] */
+    int64_t early;       /* samples < 0 (a signal ended the sleep early), counted in bin 0 [count] */
+    int64_t min_ns;      /* exact smallest sample [ns] */
+    int64_t max_ns;      /* exact largest sample [ns] */
+    double sum_ns;       /* sum of the samples [ns] */
+} hist_t;
+
+static uint32_t g_lat_bins[LAT_HIST_BINS];                    /* wake-up latency (or feedback wait) [count] */
+static uint32_t g_compute_bins[TICK_KINDS][COMPUTE_HIST_BINS]; /* compute time per segment kind [count] */
+static hist_t g_lat_hist;                                     /* over g_lat_bins */
+static hist_t g_compute_hist[TICK_KINDS];                     /* over g_compute_bins[k] */
+static hist_t g_work_hist;                                    /* whole tick's work, wake-up to before the next wait (no bins) */
+static int64_t g_sleeps_interrupted;                          /* real time: sleeps ended by a signal or an error, not in g_lat_hist [count] */
+
+static void hist_init(hist_t *h, uint32_t *bins, int nbins, int64_t bin_ns)
+{
+    memset(h, 0, sizeof *h);
+    h->bins = bins;
+    h->nbins = nbins;
+    h->bin_ns = bin_ns;
+    h->min_ns = INT64_MAX;
+    h->max_ns = INT64_MIN;
+    if (bins) memset(bins, 0, (size_t)nbins * sizeof bins[0]);
+}
+
+/* Constant time: a compare, a division and an increment. */
+static void hist_add(hist_t *h, int64_t v_ns)
+{
+    h->n++;
+    h->sum_ns += (double)v_ns;
+    if (v_ns < h->min_ns) h->min_ns = v_ns;
+    if (v_ns > h->max_ns) h->max_ns = v_ns;
+    if (!h->bins) return;
+    int64_t b = 0;
+    if (v_ns < 0) h->early++;
+    else b = v_ns / h->bin_ns;
+    if (b >= h->nbins) {
+        h->overflow++;
+        return;
+    }
+    if (h->bins[b] != UINT32_MAX) h->bins[b]++;
+}
+
+/* Percentile q in [0, 1] from the bins: the lower edge of the smallest bin
+ * with at least ceil(q n) samples at or below it, clamped into [min, max]
+ * (where the exact value lies too); the bound when it is among the overflow. [ns] */
+static int64_t hist_pct_ns(const hist_t *h, double q)
+{
+    if (h->n == 0) return 0;
+    int64_t need = (int64_t)ceil(q * (double)h->n);
+    if (need < 1) need = 1;
+    int64_t acc = 0, v = (int64_t)h->nbins * h->bin_ns;
+    for (int b = 0; b < h->nbins; b++) {
+        acc += h->bins[b];
+        if (acc >= need) {
+            v = (int64_t)b * h->bin_ns;
+            break;
+        }
+    }
+    if (v < h->min_ns) v = h->min_ns;
+    if (v > h->max_ns) v = h->max_ns;
+    return v;
+}
+
+/* One histogram as a JSON object: exact min/mean/max, percentiles from the
+ * bins, and the non-empty bins as [lower edge, count] pairs. Values in us. */
+static void hist_write_json(FILE *f, const hist_t *h, const char *indent)
+{
+    fprintf(f, "{\"n\": %lld", (long long)h->n);
+    if (h->n > 0)
+        fprintf(f, ", \"min\": %.3f, \"mean\": %.3f, \"max\": %.3f", (double)h->min_ns / 1000.0,
+                h->sum_ns / (double)h->n / 1000.0, (double)h->max_ns / 1000.0);
+    else
+        fprintf(f, ", \"min\": null, \"mean\": null, \"max\": null");
+    if (!h->bins) {
+        fprintf(f, "}");
+        return;
+    }
+    if (h->n > 0)
+        fprintf(f, ", \"p50\": %.3f, \"p99\": %.3f, \"p999\": %.3f", (double)hist_pct_ns(h, 0.5) / 1000.0,
+                (double)hist_pct_ns(h, 0.99) / 1000.0, (double)hist_pct_ns(h, 0.999) / 1000.0);
+    else
+        fprintf(f, ", \"p50\": null, \"p99\": null, \"p999\": null");
+    fprintf(f, ",\n%s \"bin_us\": %g, \"bound_us\": %g, \"overflow\": %lld, \"early\": %lld,\n%s \"hist\": [",
+            indent, (double)h->bin_ns / 1000.0, (double)h->nbins * (double)h->bin_ns / 1000.0, (long long)h->overflow,
+            (long long)h->early, indent);
+    int first = 1;
+    for (int b = 0; b < h->nbins; b++) {
+        if (!h->bins[b]) continue;
+        fprintf(f, "%s[%g, %lu]", first ? "" : ", ", (double)b * (double)h->bin_ns / 1000.0, (unsigned long)h->bins[b]);
+        first = 0;
+    }
+    fprintf(f, "]}");
+}
+
+/* The --latency-out file: opened (as PATH.tmp) before anything moves, so that
+ * a bad path is refused at start-up; written and renamed over PATH at exit. */
+typedef struct {
+    const char *path;     /* --latency-out PATH (NULL: none) */
+    char tmp[4096];       /* PATH.tmp */
+    FILE *f;              /* open on tmp */
+} latency_out_t;
+
+static int latency_out_open(latency_out_t *lo, const char *path)
+{
+    memset(lo, 0, sizeof *lo);
+    lo->path = path;
+    if (!path) return 0;
+    if (snprintf(lo->tmp, sizeof lo->tmp, "%s.tmp", path) >= (int)sizeof lo->tmp) {
+        fprintf(stderr, "executive: --latency-out %s: path too long (at most %zu bytes)\n", path, sizeof lo->tmp - 5);
+        return -1;
+    }
+    lo->f = fopen(lo->tmp, "w");
+    if (!lo->f) {
+        fprintf(stderr, "executive: --latency-out: cannot create %s: %s\n", lo->tmp, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+static void latency_out_discard(latency_out_t *lo)
+{
+    if (!lo->f) return;
+    fclose(lo->f);
+    lo->f = NULL;
+    remove(lo->tmp);
+}
+
+static int tick_kind_of(const exec_core_t *c)
+{
+    if (c->fsm.state != FSM_RUNNING || c->seg < 0 || c->seg >= c->plan->num_segments) return TICK_KIND_IDLE;
+    switch (c->plan->segments[c->seg].kind) {
+    case WPF_SEG_JOINT: return TICK_KIND_JOINT;
+    case WPF_SEG_LINE: return TICK_KIND_LINE;
+    case WPF_SEG_GRIP: return TICK_KIND_GRIP;
+    default: return TICK_KIND_IDLE;
+    }
+}
 
 static int64_t wall_us(void)
 {
@@ -166,6 +327,78 @@ static int nodes_ready(void)
     return a->last_ns != 0 && g->last_ns != 0 && a->state == UR5E_CAN_STATE_READY && g->state == UR5E_CAN_STATE_READY;
 }
 
+/* s as a JSON string (quotes, backslashes and control characters escaped). */
+static void json_string(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
+        else if (c < 0x20) fprintf(f, "\\u%04x", c);
+        else fputc(c, f);
+    }
+    fputc('"', f);
+}
+
+/* Writes the --latency-out file (see run.h) and renames it over PATH.
+ * Returns 0, or -1 with the reason on stderr (the temp file removed). */
+static int latency_out_write(latency_out_t *lo, const run_options_t *opt, const timing_stats_t *ts, int rt_active,
+                             int64_t period_ns)
+{
+    if (!lo->f) return 0;
+    FILE *f = lo->f;
+    lo->f = NULL;
+    fprintf(f, "{\n \"program\": \"executive\",\n \"plan\": ");
+    json_string(f, opt->plan_path);
+    fprintf(f, ",\n \"scene\": ");
+    json_string(f, g_plan.scene);
+    fprintf(f, ",\n");
+    fprintf(f, " \"mode\": \"%s\",\n \"rate_hz\": %.17g,\n \"period_us\": %.3f,\n", opt->lockstep ? "lockstep" : "realtime",
+            opt->rate_hz, (double)period_ns / 1000.0);
+    fprintf(f, " \"rt_active\": %d,\n \"fifo_priority\": %d,\n \"final_state\": \"%s\",\n \"fault_code\": %d,\n", rt_active,
+            rt_active ? RT_FIFO_PRIORITY : 0, fsm_state_name(g_core.fsm.state), g_core.fault_code);
+    fprintf(f, " \"ticks\": %ld,\n \"wakeups\": %lld,\n \"sleeps_interrupted\": %lld,\n \"missed_deadlines\": %lld,\n",
+            g_core.tick, opt->lockstep ? 0LL : (long long)(g_lat_hist.n + g_sleeps_interrupted),
+            (long long)g_sleeps_interrupted, (long long)ts->missed_deadlines);
+    fprintf(f, " \"feedback_missing_ticks\": %lld,\n", (long long)ts->feedback_missing_ticks);
+    if (!opt->lockstep) {
+        fprintf(f, " \"wake_latency_what\": \"actual minus planned wake-up time of clock_nanosleep(CLOCK_MONOTONIC, "
+                   "TIMER_ABSTIME), every tick of the loop [us]\",\n \"wake_latency_us\": ");
+        hist_write_json(f, &g_lat_hist, " ");
+        fprintf(f, ",\n \"feedback_wait_us\": \"not measured in real time\",\n");
+    } else {
+        fprintf(f, " \"wake_latency_us\": \"not measured in lockstep (the loop waits for the feedback, not the clock)\",\n");
+        fprintf(f, " \"feedback_wait_what\": \"lockstep: wait for the complete feedback to the last SYNC, ticks after "
+                   "start-up [us]\",\n \"feedback_wait_us\": ");
+        hist_write_json(f, &g_lat_hist, " ");
+        fprintf(f, ",\n");
+    }
+    fprintf(f, " \"compute_what\": \"%s to the end of the send (setpoints + SYNC), by the kind of segment the tick "
+               "started in (idle: not RUNNING, or a pick/place event) [us]\",\n \"compute_us\": {",
+            opt->lockstep ? "feedback arrival" : "wake-up");
+    for (int k = 0; k < TICK_KINDS; k++) {
+        fprintf(f, "%s\n  \"%s\": ", k ? "," : "", TICK_KIND_NAMES[k]);
+        hist_write_json(f, &g_compute_hist[k], "  ");
+    }
+    fprintf(f, "},\n \"tick_work_what\": \"%s to the end of the tick's work (send, heartbeat, recorder, LCM "
+               "status and telemetry) [us]\",\n \"tick_work_us\": ", opt->lockstep ? "feedback arrival" : "wake-up");
+    hist_write_json(f, &g_work_hist, " ");
+    fprintf(f, "\n}\n");
+    int bad = ferror(f) != 0;
+    if (fclose(f) != 0) bad = 1;
+    if (bad) {
+        fprintf(stderr, "executive: --latency-out: writing %s failed: %s\n", lo->tmp, strerror(errno));
+        remove(lo->tmp);
+        return -1;
+    }
+    if (rename(lo->tmp, lo->path) != 0) {
+        fprintf(stderr, "executive: --latency-out: rename %s -> %s: %s\n", lo->tmp, lo->path, strerror(errno));
+        remove(lo->tmp);
+        return -1;
+    }
+    return 0;
+}
+
 int check_executive(const char *path, double rate_hz)
 {
     wpf_error_t err;
@@ -201,11 +434,25 @@ int run_executive(const run_options_t *opt)
     plan_summary(&g_plan, summary, sizeof summary);
     printf("executive: plan %s: %s; joint motion %.2f s\n", opt->plan_path, summary, g_traj.total_duration_s);
 
+    static latency_out_t lat_out;
+    if (latency_out_open(&lat_out, opt->latency_out_path) != 0) return EXEC_EXIT_FAULT;
+    hist_init(&g_lat_hist, g_lat_bins, LAT_HIST_BINS, LAT_HIST_BIN_NS);
+    for (int k = 0; k < TICK_KINDS; k++)
+        hist_init(&g_compute_hist[k], g_compute_bins[k], COMPUTE_HIST_BINS, COMPUTE_HIST_BIN_NS);
+    hist_init(&g_work_hist, NULL, 0, 1);
+    g_sleeps_interrupted = 0;
     int rt_active = 0;
-    if (rt_setup(opt->rt_mode, &rt_active) != 0) return EXEC_EXIT_FAULT;
-    if (can_io_open(&g_can, opt->can_ifname) != 0) return EXEC_EXIT_FAULT;
+    if (rt_setup(opt->rt_mode, &rt_active) != 0) {
+        latency_out_discard(&lat_out);
+        return EXEC_EXIT_FAULT;
+    }
+    if (can_io_open(&g_can, opt->can_ifname) != 0) {
+        latency_out_discard(&lat_out);
+        return EXEC_EXIT_FAULT;
+    }
     if (!opt->no_lcm && lcm_io_open(&g_lcm, opt->lcm_url) != 0) {
         can_io_close(&g_can);
+        latency_out_discard(&lat_out);
         return EXEC_EXIT_FAULT;
     }
     if (opt->no_lcm) memset(&g_lcm, 0, sizeof g_lcm);
@@ -226,6 +473,7 @@ int run_executive(const run_options_t *opt)
         fprintf(stderr, "executive: sigaction: %s\n", strerror(errno));
         lcm_io_close(&g_lcm);
         can_io_close(&g_can);
+        latency_out_discard(&lat_out);
         return EXEC_EXIT_FAULT;
     }
     printf("executive: %s on %s at %.0f Hz, speed scale %g, real-time priority %s\n",
@@ -277,7 +525,11 @@ int run_executive(const run_options_t *opt)
                 fprintf(stderr, "executive: clock_nanosleep: %s\n", strerror(s));
                 io_failed = 1;
             }
-            double lat_us = (double)(can_io_now_ns() - deadline_ns) / 1000.0;
+            const int64_t woke_ns = can_io_now_ns();
+            /* A sleep a signal ended early is no scheduled wake-up: counted apart. */
+            if (s == 0) hist_add(&g_lat_hist, woke_ns - deadline_ns);
+            else g_sleeps_interrupted++;
+            double lat_us = (double)(woke_ns - deadline_ns) / 1000.0;
             if (lat_us < ts.lat_min_us) ts.lat_min_us = lat_us;
             if (lat_us > ts.lat_max_us) ts.lat_max_us = lat_us;
             ts.lat_sum_us += lat_us;
@@ -314,8 +566,10 @@ int run_executive(const run_options_t *opt)
                 exec_core_fault(&g_core, EXEC_FAULT_FEEDBACK_TIMEOUT, 0, UR5E_CAN_NODE_ARM,
                                 "lockstep: no complete feedback for SYNC %u within %d ms", (unsigned)(uint16_t)(counter - 1),
                                 opt->feedback_timeout_ms);
-            double wait_us = (double)(can_io_now_ns() - t0) / 1000.0;
+            const int64_t fb_ns = can_io_now_ns();
+            double wait_us = (double)(fb_ns - t0) / 1000.0;
             if (started) {
+                hist_add(&g_lat_hist, fb_ns - t0);
                 if (wait_us < ts.lat_min_us) ts.lat_min_us = wait_us;
                 if (wait_us > ts.lat_max_us) ts.lat_max_us = wait_us;
                 ts.lat_sum_us += wait_us;
@@ -365,6 +619,7 @@ int run_executive(const run_options_t *opt)
         }
 
         /* 5. Compute, limit, send. */
+        const int tick_kind = tick_kind_of(&g_core);
         g_core.counter = counter;
         fsm_state_t state_before = g_core.fsm.state;
         int have_sp = exec_core_tick(&g_core, &fb, cmd, &sp) == 0;
@@ -387,6 +642,7 @@ int run_executive(const run_options_t *opt)
         }
         if (have_sp && can_io_send_setpoint(&g_can, &sp, counter) != 0) io_failed = 1;
         if (can_io_send_sync(&g_can, counter) != 0) io_failed = 1;
+        hist_add(&g_compute_hist[tick_kind], can_io_now_ns() - now_ns);
         counter++;
         sent_sync = 1;
 
@@ -424,7 +680,9 @@ int run_executive(const run_options_t *opt)
             fill_joint_state(&jstate, &sp, &fb, g_core.tick);
             (void)lcm_io_publish_joint_state(&g_lcm, &jstate);
         }
-        if (!opt->lockstep && can_io_now_ns() > deadline_ns + period_ns) {
+        const int64_t work_end_ns = can_io_now_ns();
+        hist_add(&g_work_hist, work_end_ns - now_ns);
+        if (!opt->lockstep && work_end_ns > deadline_ns + period_ns) {
             ts.missed_deadlines++;
             /* Do not try to catch up with a burst of ticks: restart the schedule from now. */
             deadline_ns = can_io_now_ns();
@@ -475,8 +733,9 @@ int run_executive(const run_options_t *opt)
     fflush(stdout);
     lcm_io_close(&g_lcm);
     can_io_close(&g_can);
+    const int lat_rc = latency_out_write(&lat_out, opt, &ts, rt_active, period_ns);
     switch (g_core.fsm.state) {
-    case FSM_DONE: return g_core.fault_code == EXEC_FAULT_NONE ? EXEC_EXIT_DONE : EXEC_EXIT_FAULT;
+    case FSM_DONE: return g_core.fault_code == EXEC_FAULT_NONE && lat_rc == 0 ? EXEC_EXIT_DONE : EXEC_EXIT_FAULT;
     case FSM_ESTOP: return EXEC_EXIT_ESTOP;
     default: return EXEC_EXIT_FAULT;
     }

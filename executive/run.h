@@ -18,7 +18,28 @@ typedef struct {
     int telemetry_every;           /* --telemetry-every N: joint state every N ticks */
     int heartbeat_timeout_ms;      /* --heartbeat-timeout-ms: a node is lost after this [ms] */
     double speed_scale;            /* --speed-scale F, 0 < F <= 1 (exec_core_init_scaled) [1] */
+    const char *latency_out_path;  /* --latency-out FILE: loop timing histograms as JSON at exit (NULL: none) */
 } run_options_t;
+
+/* --latency-out FILE: written at exit (also after a FAULT or ESTOP; not when
+ * set-up failed before the loop), as FILE.tmp then renamed. A JSON object:
+ *   mode "realtime" | "lockstep", rate_hz, period_us, rt_active, final_state,
+ *   ticks, wakeups (real time: loop iterations), sleeps_interrupted (sleeps a
+ *   signal ended early: not in the histogram), missed_deadlines (ticks whose
+ *   work ended after the next deadline, the summary line's count);
+ *   wake_latency_us (real time; a string "not measured ..." in lockstep):
+ *     actual minus planned wake-up time of every completed sleep, 1 us bins
+ *     over [0, 20 ms) + overflow; n + sleeps_interrupted = wakeups;
+ *   feedback_wait_us (lockstep; a string in real time): the wait for the
+ *     feedback to the last SYNC, same bins;
+ *   compute_us.{joint,line,grip,idle}: wake-up (or feedback arrival) to the
+ *     end of the send, 0.1 us bins over [0, 2 ms) + overflow;
+ *   tick_work_us: to the end of the tick's work (n, min, mean, max only).
+ * Each histogram: n, exact min / mean / max, p50 / p99 / p999 (lower edge of
+ * the bin, clamped into [min, max]), bin_us, bound_us, overflow, early
+ * (negative samples, in bin 0), hist = [[lower edge us, count], ...] of the
+ * non-empty bins. Storage is static; the loop only increments. The file is
+ * created at start-up, so a bad path fails before anything moves. */
 
 /* Exit statuses of the executive. */
 #define EXEC_EXIT_DONE      0   /* every segment finished */
