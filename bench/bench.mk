@@ -10,7 +10,9 @@
 #   BENCH_SIM_SECONDS, BENCH_OUT (default bench/).
 #
 # Helper programs (not installed, not in BINS):
-#   $(BENCH_BIN)/exec_bench          executive tick code: loop latency, compute, allocations
+#   $(BENCH_BIN)/exec_bench          executive tick code without I/O: per-tick compute, callgrind counts
+#   $(BENCH_BIN)/alloc_count.so      LD_PRELOAD heap-call counter for the real executive's loop
+#   $(BENCH_BIN)/alloc_probe         its positive control (heap calls inside a clock_nanosleep loop)
 #   $(BENCH_BIN)/sim_bench           sim World real-time factor, idle and holding a piece
 #   $(BENCH_BIN)/ompl_status_names   OMPL's status enum for the benchmark log
 
@@ -23,6 +25,17 @@ $(call objs,$(BENCH_EXEC_SRCS)): | $(LCM_GEN_STAMP)
 $(BENCH_BIN)/exec_bench: $(call objs,$(BENCH_EXEC_SRCS)) $(EXEC_LINK_LIBS)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDSAN) -o $@ $^ $(call pc_libs,lcm) -lm
+
+# The counter and its control are never built with the sanitizers (they replace
+# malloc; ASan would own it): the control then still runs in a SAN=1 build.
+BENCH_ALLOC_SRCS := bench/alloc_count.c bench/alloc_probe.c
+$(call objs,$(BENCH_ALLOC_SRCS)): EXTRA_CFLAGS := -fPIC -fno-sanitize=all -pthread
+$(BENCH_BIN)/alloc_count.so: $(call objs,bench/alloc_count.c)
+	@mkdir -p $(dir $@)
+	$(CC) -shared -o $@ $^ -ldl
+$(BENCH_BIN)/alloc_probe: $(call objs,bench/alloc_probe.c)
+	@mkdir -p $(dir $@)
+	$(CC) -o $@ $^ -pthread
 
 BENCH_SIM_SRCS := bench/sim_bench.cpp
 $(call objs,$(BENCH_SIM_SRCS)): EXTRA_CXXFLAGS := $(SIM_CXXFLAGS)
@@ -37,7 +50,8 @@ $(BENCH_BIN)/ompl_status_names: $(call objs,$(BENCH_OMPL_SRCS))
 	@mkdir -p $(dir $@)
 	$(CXX) $(LDSAN) -o $@ $^ $(call pc_libs,ompl)
 
-BENCH_TOOLS := $(BENCH_BIN)/exec_bench $(BENCH_BIN)/sim_bench $(BENCH_BIN)/ompl_status_names
+BENCH_TOOLS := $(BENCH_BIN)/exec_bench $(BENCH_BIN)/sim_bench $(BENCH_BIN)/ompl_status_names \
+               $(BENCH_BIN)/alloc_count.so $(BENCH_BIN)/alloc_probe
 BENCH_PROGS := $(filter $(BIN)/planner $(BIN)/executive $(BIN)/sim,$(BINS))
 
 .PHONY: bench bench-tools
