@@ -2,7 +2,10 @@
 """Development replay: the real sim and the real executive (lockstep, or real time with --realtime), joined
 by a socketpair instead of a CAN bus.
 
-    python3 tools/dev/replay_local.py SCENE PLAN [--out DIR] [--lcm-log] [--lcm-url URL] [--rate HZ] [--realtime]
+    python3 tools/dev/replay_local.py SCENE PLAN [--out DIR] [--lcm-log] [--lcm-url URL] [--lcm-netns]
+                                      [--rate HZ] [--realtime] [--sim-arg ARG] [--exec-arg ARG]
+                                      [--exec-env NAME=VALUE] [--exec-cpu N] [--sim-cpu N]
+                                      [--sim-fifo PRIO] [--stop-after S]
 
 Why: on a host without vcan the only bus is the TCG VM, where a formation
 takes minutes; natively the same lockstep replay takes seconds, which is what
@@ -23,11 +26,27 @@ refused unless the current network namespace has no interface but lo and a
 udpm URL has ttl=0. With --lcm-log as well, the logger records URL (in the
 namespace --lcm-log makes).
 
+--lcm-netns makes both programs publish on udpm://239.255.76.67:7667?ttl=0 in
+a private network namespace made for the replay (as --lcm-log, without the
+logger): the executive's real LCM I/O, nobody else listening (make bench).
+
+--exec-env NAME=VALUE (repeatable) is set in the executive's environment only
+(e.g. LD_PRELOAD of bench's heap-call counter). --exec-cpu N / --sim-cpu N pin
+the executive / the sim to CPU N (sched_setaffinity before exec); --sim-fifo
+PRIO runs the sim at SCHED_FIFO PRIO, so that on a loaded machine the sim (the
+stand-in for hardware) is not descheduled for tens of ms (the executive's
+real-time mode faults after 50 ticks without feedback).
+
+--stop-after S sends SIGINT to the executive after S s of wall time: a
+shortened replay that ends by the executive's signal path (FAULT "stopped by
+signal", the hold, exit 1).
+
 Writes OUT/report.json, OUT/sim.log, OUT/executive.log, OUT/status. Exit
 status: the executive's if nonzero, else the sim's.
 """
 import argparse
 import os
+import signal
 import socket
 import subprocess
 import sys
@@ -74,10 +93,38 @@ def main():
                     help="real-time mode: the executive paced by the clock, the sim by the wall clock (no --lockstep)")
     ap.add_argument("--sim-arg", action="append", default=[], help="extra sim argument (repeatable)")
     ap.add_argument("--exec-arg", action="append", default=[], help="extra executive argument (repeatable)")
+    ap.add_argument("--lcm-netns", action="store_true",
+                    help="both programs publish LCM in a private network namespace (no logger)")
+    ap.add_argument("--exec-env", action="append", default=[], metavar="NAME=VALUE",
+                    help="set in the executive's environment only (repeatable)")
+    ap.add_argument("--exec-cpu", type=int, default=None, metavar="N", help="pin the executive to CPU N")
+    ap.add_argument("--sim-cpu", type=int, default=None, metavar="N", help="pin the sim to CPU N")
+    ap.add_argument("--sim-fifo", type=int, default=None, metavar="PRIO",
+                    help="run the sim at SCHED_FIFO priority PRIO (real time: a sim that is never descheduled)")
+    ap.add_argument("--stop-after", type=float, default=None, metavar="S",
+                    help="send SIGINT to the executive after S s of wall time (its signal path: FAULT, hold, exit)")
     ap.add_argument("--in-netns", action="store_true", help=argparse.SUPPRESS)
     a = ap.parse_args()
+    exec_env = dict(os.environ)
+    for kv in a.exec_env:
+        name, eq, value = kv.partition("=")
+        if not eq or not name:
+            print("replay_local: error: --exec-env %r: expected NAME=VALUE" % kv, file=sys.stderr)
+            return 2
+        exec_env[name] = value
+    ncpu = os.cpu_count() or 1
+    for opt, cpu in (("--exec-cpu", a.exec_cpu), ("--sim-cpu", a.sim_cpu)):
+        if cpu is not None and not 0 <= cpu < ncpu:
+            print("replay_local: error: %s %d: this machine has CPUs 0..%d" % (opt, cpu, ncpu - 1), file=sys.stderr)
+            return 2
+    if a.sim_fifo is not None and not 1 <= a.sim_fifo <= 99:
+        print("replay_local: error: --sim-fifo %d: SCHED_FIFO priorities are 1..99" % a.sim_fifo, file=sys.stderr)
+        return 2
+    if a.lcm_netns and a.lcm_url is not None:
+        print("replay_local: error: --lcm-netns and --lcm-url exclude each other", file=sys.stderr)
+        return 2
 
-    if a.lcm_log and not a.in_netns:
+    if (a.lcm_log or a.lcm_netns) and not a.in_netns:
         # Re-run ourselves in a private network namespace.
         argv = [sys.executable, os.path.abspath(__file__), "--in-netns"] + sys.argv[1:]
         return subprocess.call(["unshare", "-n", "--"] + argv)
@@ -89,7 +136,7 @@ def main():
         if why:
             print("replay_local: error: --lcm-url %s: %s" % (a.lcm_url, why), file=sys.stderr)
             return 2
-    publish = a.lcm_log or a.lcm_url is not None
+    publish = a.lcm_log or a.lcm_netns or a.lcm_url is not None
 
     build = os.environ.get("BUILD", "build")
     bindir = os.path.join(REPO, build, "bin") if not os.path.isabs(build) else os.path.join(build, "bin")
@@ -125,13 +172,31 @@ def main():
     exec_cmd += ["--lcm", lcm_url] if publish else ["--no-lcm"]
     exec_cmd += a.exec_arg
     t0 = time.monotonic()
+    def pin(cpu, fifo=None):
+        """What the child does before exec: CPU affinity and SCHED_FIFO (None: nothing)."""
+        if cpu is None and fifo is None:
+            return None
+
+        def setup():
+            if cpu is not None:
+                os.sched_setaffinity(0, {cpu})
+            if fifo is not None:
+                os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(fifo))
+        return setup
     with open(os.path.join(out, "sim.log"), "w") as sim_log:
-        sim = subprocess.Popen(sim_cmd, stdout=sim_log, stderr=subprocess.STDOUT, pass_fds=(s_sim.fileno(),))
+        sim = subprocess.Popen(sim_cmd, stdout=sim_log, stderr=subprocess.STDOUT, pass_fds=(s_sim.fileno(),),
+                               preexec_fn=pin(a.sim_cpu, a.sim_fifo))
     s_sim.close()
     # The executive waits for the nodes' heartbeats itself.
     with open(os.path.join(out, "executive.log"), "w") as exec_log:
-        ex = subprocess.Popen(exec_cmd, stdout=exec_log, stderr=subprocess.STDOUT, pass_fds=(s_exec.fileno(),))
+        ex = subprocess.Popen(exec_cmd, stdout=exec_log, stderr=subprocess.STDOUT, pass_fds=(s_exec.fileno(),),
+                              env=exec_env, preexec_fn=pin(a.exec_cpu))
     s_exec.close()
+    if a.stop_after is not None:
+        try:
+            ex.wait(timeout=max(0.0, a.stop_after - (time.monotonic() - t0)))
+        except subprocess.TimeoutExpired:
+            ex.send_signal(signal.SIGINT)
     exec_rc = ex.wait()
     try:
         sim_rc = sim.wait(timeout=5)  # the sim ends by itself at the end of the plan
