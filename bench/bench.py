@@ -5,10 +5,11 @@ PNG plots and raw data under bench/ (see bench/README.md).
     build/venv/bin/python bench/bench.py [--quick] [--only planner,exec,sim,e2e]
                                           [--out DIR] [--build DIR]
 
-Each section runs its real programs (build/bin/planner, build/bench/exec_bench,
+Each section runs its real programs (build/bin/planner, build/bin/executive with
+--latency-out under build/bench/alloc_count.so, build/bench/exec_bench,
 cyclictest, valgrind, build/bin/sim, build/bench/sim_bench, tools/vm/hil.sh,
-tools/dev/replay_local.py) as subprocesses, one at a time, and records the load average before and after
-each. Nothing here asserts a time: targets are compared and reported.
+tools/dev/replay_local.py) as subprocesses, one at a time, and records the load
+average before and after each. Nothing here asserts a time: targets are compared and reported.
 Results of each section are kept as JSON in OUT/data/, so that RESULTS.md can
 be regenerated from the last run of every section (--report-only).
 """
@@ -580,90 +581,262 @@ def parse_cyclictest(out):
     return {"hist": hist, "min": mn, "max": mx, "total": total, "overflows": overflows}
 
 
-def lat_stats(hist, mn, mx, n, period_us, missed):
-    return {"min": mn, "p50": hist_pct(hist, 0.5), "p99": hist_pct(hist, 0.99), "p999": hist_pct(hist, 0.999),
-            "max": mx, "samples": n, "missed": missed,
-            "later_than_period": sum(c for b, c in hist.items() if b >= period_us)}
+def hist_pct_clamped(hist, q, overflow, bound, mn, mx):
+    """Percentile q of a histogram {lower edge: count} whose samples at or
+    beyond bound are only counted (overflow): the lower edge of the bin that
+    holds it, clamped into [min, max] (where the exact value lies too); bound
+    when it falls among the overflow (then shown as >= bound)."""
+    total = sum(hist.values()) + (overflow or 0)
+    if total == 0:
+        return None
+    need = max(1, math.ceil(q * total))
+    acc, v = 0, bound
+    for b in sorted(hist):
+        acc += hist[b]
+        if acc >= need:
+            v = b
+            break
+    if mn is not None:
+        v = max(v, mn)
+    if mx is not None:
+        v = min(v, mx)
+    return v
+
+
+def lat_stats(hist, mn, mx, n, period_us, missed, overflow=0, bound=None):
+    bound = bound if bound is not None else (max(hist) + 1 if hist else 0)
+    pc = {k: hist_pct_clamped(hist, q, overflow, bound, mn, mx) for k, q in (("p50", 0.5), ("p99", 0.99),
+                                                                          ("p999", 0.999))}
+    return {"min": mn, "p50": pc["p50"], "p99": pc["p99"], "p999": pc["p999"], "max": mx, "samples": n,
+            "missed": missed, "overflow": overflow, "bound_us": bound,
+            "later_than_period": sum(c for b, c in hist.items() if b >= period_us) + (overflow or 0)}
+
+
+EXEC_KINDS = ("joint", "line", "grip", "idle")
+EXEC_LAT_BOUND_US = 20000   # executive/run.c LAT_HIST_BINS x 1 us; cyclictest -h the same
+ALLOC_SECTIONS = ("in_ticks", "before_first_sleep", "after_last_sleep", "other_threads_after_first_sleep")
+
+
+def built_with_asan(exe):
+    try:
+        res = subprocess.run(["ldd", exe], capture_output=True, text=True, timeout=30)
+    except OSError:
+        return False
+    return "libasan" in res.stdout
+
+
+def exec_loop_plan(cfg):
+    """The plan the loop replays: BENCH_EXEC_LOOP_PLAN, else planned here from
+    BENCH_EXEC_SCENE (default formation3) with --seed 1. Returns (plan, error)."""
+    if cfg.exec_loop_plan:
+        return cfg.exec_loop_plan, None
+    name = os.path.splitext(os.path.basename(cfg.exec_scene))[0]
+    plan = os.path.join(cfg.work, "exec_loop_%s_seed1.wpf" % name)
+    res = run([cfg.bin["planner"], cfg.exec_scene, "-o", plan, "--seed", "1", "--time-limit", "%g" % max(
+        cfg.time_limit, 10)], timeout=600)
+    if res["rc"] != 0 or not os.path.exists(plan):
+        return None, "planner exit %s: %s" % (res["rc"], res["err"][-300:])
+    return plan, None
+
+
+def exec_replay(cfg, plan, rate, tag, shim):
+    """One real-time replay of plan by the real executive against the real sim
+    (tools/dev/replay_local.py --realtime --lcm-netns, socketpair link), with
+    --latency-out and, unless shim is None, alloc_count.so preloaded in the
+    executive. Returns (latency JSON or None, alloc JSON or None, info)."""
+    rl = os.path.join(REPO, "tools", "dev", "replay_local.py")
+    rout = os.path.join(cfg.work, "exec_loop", tag)
+    os.makedirs(rout, exist_ok=True)
+    lat = os.path.join(rout, "latency.json")
+    alloc = os.path.join(rout, "alloc.json")
+    for f in (lat, alloc):
+        if os.path.exists(f):
+            os.unlink(f)
+    cmd = [sys.executable, rl, cfg.exec_scene, plan, "--realtime", "--rate", str(rate), "--lcm-netns",
+           "--out", rout, "--exec-arg=--realtime-priority", "--exec-arg=try", "--exec-arg=--latency-out",
+           "--exec-arg=" + lat]
+    if cfg.exec_cpu is not None:
+        cmd += ["--exec-cpu", str(cfg.exec_cpu), "--sim-cpu", str(cfg.sim_cpu)]
+    if cfg.sim_fifo:
+        cmd += ["--sim-fifo", str(cfg.sim_fifo)]
+    if shim:
+        cmd += ["--exec-env", "LD_PRELOAD=" + shim, "--exec-env", "ALLOC_COUNT_OUT=" + alloc]
+    if cfg.exec_stop_after:
+        cmd += ["--stop-after", "%g" % cfg.exec_stop_after]
+    env = dict(os.environ)
+    env["BUILD"] = cfg.work   # replay_local.py runs $BUILD/bin/{sim,executive}: the snapshot
+    res = run(cmd, env=env, timeout=cfg.exec_replay_cap_s)
+    info = {"rc": res["rc"], "wall_s": res["wall_s"], "load": res["load_before"][0], "out_dir": os.path.relpath(
+        rout, REPO), "cmd": " ".join(os.path.relpath(c, REPO) if c.startswith(REPO) else c for c in cmd[1:])}
+    elog = os.path.join(rout, "executive.log")
+    text = open(elog, errors="replace").read() if os.path.exists(elog) else ""
+    m = re.search(r"final state (\S+); ticks (\d+)", text)
+    if m:
+        info["final_state"] = m.group(1).rstrip(";")
+    fault = next((l.split("executive: ", 1)[-1].strip() for l in text.splitlines() if "FAULT:" in l), "")
+    info["fault"] = fault.split("; flight recorder:")[0]
+    info["rt_active"] = "real-time priority active" in text
+    lj = aj = None
+    if os.path.exists(lat):
+        with open(lat) as f:
+            lj = json.load(f)
+    else:
+        info["error"] = "no latency JSON (replay_local exit %s): %s" % (res["rc"], " / ".join(
+            (res["err"] + res["out"] + text).strip().splitlines()[-3:])[:300])
+    if shim and os.path.exists(alloc):
+        with open(alloc) as f:
+            aj = json.load(f)
+    return lj, aj, info
+
+
+def run_cyclictest(cyc, period_us, loops, cpu):
+    cmd = [cyc, "-t", "1", "-p", "80", "--policy=fifo", "-m", "-q", "-i", str(period_us), "-l", str(loops),
+           "-h", str(EXEC_LAT_BOUND_US)]
+    if cpu is not None:
+        cmd += ["-a", str(cpu)]
+    res = run(cmd, timeout=loops * period_us / 1e6 * 3 + 30)
+    return res, parse_cyclictest(res["out"]), " ".join(cmd[1:])
 
 
 def bench_exec(cfg):
-    exe = os.path.join(cfg.build, "bench", "exec_bench")
-    if not os.access(exe, os.X_OK):
-        return {"skipped": "%s not built" % exe}
-    plan = cfg.exec_plan
-    out = {"plan": os.path.relpath(plan, REPO), "rates": {}, "seconds": cfg.exec_seconds, "chunks": cfg.exec_chunks}
+    """Section 2: the real executive's loop in real time against the real sim,
+    alternating with cyclictest; per-tick instructions of exec_core_tick under
+    callgrind (exec_bench ticks)."""
+    exe, sim = cfg.bin.get("executive"), cfg.bin.get("sim")
+    exb = os.path.join(cfg.build, "bench", "exec_bench")
+    shim = os.path.join(cfg.build, "bench", "alloc_count.so")
+    for p in (exe, sim, exb):
+        if not p or not os.access(p, os.X_OK):
+            return {"skipped": "%s not built" % p}
+    out = {"measured": "executive", "scene": os.path.relpath(cfg.exec_scene, REPO), "rates": {},
+           "seconds": cfg.exec_seconds, "stop_after_s": cfg.exec_stop_after, "exec_cpu": cfg.exec_cpu,
+           "sim_cpu": cfg.sim_cpu, "sim_fifo": cfg.sim_fifo, "tick_plan": os.path.relpath(cfg.exec_plan, REPO)}
+    plan, why = exec_loop_plan(cfg)
+    if plan is None:
+        return {"skipped": "loop plan: %s" % why}
+    out["plan"] = os.path.relpath(plan, REPO)
+    out["plan_source"] = ("BENCH_EXEC_LOOP_PLAN" if cfg.exec_loop_plan else
+                          "build/bin/planner %s -o %s --seed 1" % (out["scene"], out["plan"]))
+    out["plan_check"] = run([exe, "--check", plan], timeout=60)["out"].strip()
+    if built_with_asan(exe):
+        shim_use, out["alloc_note"] = None, "executive built with ASan (SAN=1): it owns malloc, alloc_count.so not used"
+    elif not os.path.exists(shim):
+        shim_use, out["alloc_note"] = None, "%s not built" % os.path.relpath(shim, REPO)
+    else:
+        shim_use = shim
     cyc = shutil.which("cyclictest")
     if not cyc:
         out["cyclictest_missing"] = "cyclictest not installed (rt-tests; make deps)"
     for rate in (500, 1000):
         period_us = int(round(1e6 / rate))
-        chunk_s = cfg.exec_seconds / cfg.exec_chunks
+        target = int(round(cfg.exec_seconds * rate))
         ex_hist, cy_hist = {}, {}
-        ex = {"min": None, "max": None, "n": 0, "missed": 0, "allocs": 0, "frees": 0, "compute": {}, "rt": [],
-              "faults": 0, "loads": []}
-        cy = {"min": None, "max": None, "n": 0, "expected": 0, "overflows": 0, "loads": []}
-        for k in range(cfg.exec_chunks):
-            jpath = os.path.join(cfg.work, "exec_loop_%d_%d.json" % (rate, k))
-            res = run([exe, "loop", plan, "--rate", str(rate), "--duration", "%g" % chunk_s, "--json", jpath,
-                       "--rt", "try"], timeout=chunk_s * 3 + 30)
-            ex["loads"].append(res["load_before"][0])
-            if res["rc"] != 0 or not os.path.exists(jpath):
-                ex.setdefault("errors", []).append("exit %s: %s" % (res["rc"], res["err"][-300:]))
-            if os.path.exists(jpath):
-                with open(jpath) as f:
-                    j = json.load(f)
-                for b, c in j["latency_hist_us"]:
-                    ex_hist[b] = ex_hist.get(b, 0) + c
-                lmin, lmax = j["latency_us"]["min"], j["latency_us"]["max"]
-                ex["min"] = lmin if ex["min"] is None else min(ex["min"], lmin)
-                ex["max"] = lmax if ex["max"] is None else max(ex["max"], lmax)
-                ex["n"] += j["ticks"]
-                ex["missed"] += j["missed_deadlines"]
-                ex["allocs"] += j["allocations_in_loop"]
-                ex["frees"] += j["frees_in_loop"]
-                ex["rt"].append(j["rt_active"])
-                ex["faults"] += j["faults"]
-                for kind, c in j["compute_us"].items():
-                    acc = ex["compute"].setdefault(kind, {"ticks": 0, "sum": 0.0, "max": 0.0, "p99s": []})
-                    acc["ticks"] += c["ticks"]
-                    acc["sum"] += c["mean"] * c["ticks"]
-                    acc["max"] = max(acc["max"], c["max"])
-                    if c["ticks"]:
-                        acc["p99s"].append(c["p99"])
-                os.unlink(jpath)
-            if cyc:
-                res = run([cyc, "-t", "1", "-p", "80", "--policy=fifo", "-m", "-q", "-i", str(period_us),
-                           "-D", "%d" % max(1, round(chunk_s)), "-h", "100000"], timeout=chunk_s * 3 + 30)
+        comp = {k: {"hist": {}, "n": 0, "sum_us": 0.0, "min": None, "max": None, "overflow": 0} for k in EXEC_KINDS}
+        ex = {"min": None, "max": None, "n": 0, "missed": 0, "overflow": 0, "loads": [], "replays": [],
+              "alloc": {k: {"allocs": 0, "frees": 0} for k in ALLOC_SECTIONS}, "alloc_files": 0, "work_max": None,
+              "work_sum": 0.0, "work_n": 0}
+        cy = {"min": None, "max": None, "n": 0, "expected": 0, "overflows": 0, "loads": [], "cmds": []}
+        k = 0
+        while ex["n"] < target and k < cfg.exec_max_replays:
+            k += 1
+            lj, aj, info = exec_replay(cfg, plan, rate, "%d-%d" % (rate, k), shim_use)
+            ex["loads"].append(info["load"])
+            ticks = 0
+            if lj:
+                w = lj["wake_latency_us"]
+                info.update({"wakeups": w["n"], "sleeps_interrupted": lj["sleeps_interrupted"],
+                             "missed": lj["missed_deadlines"], "ticks": lj["ticks"],
+                             "final_state_json": lj["final_state"], "rt_active_json": lj["rt_active"]})
+                ticks = w["n"]
+                for b, c in w["hist"]:
+                    ex_hist[int(round(b))] = ex_hist.get(int(round(b)), 0) + c
+                if w["n"]:
+                    ex["min"] = w["min"] if ex["min"] is None else min(ex["min"], w["min"])
+                    ex["max"] = w["max"] if ex["max"] is None else max(ex["max"], w["max"])
+                ex["n"] += w["n"]
+                ex["overflow"] += w["overflow"]
+                ex["missed"] += lj["missed_deadlines"]
+                for kind in EXEC_KINDS:
+                    c, acc = lj["compute_us"][kind], comp[kind]
+                    if not c["n"]:
+                        continue
+                    for b, cnt in c["hist"]:
+                        key = int(round(b * 10))   # 0.1 us bins, in tenths
+                        acc["hist"][key] = acc["hist"].get(key, 0) + cnt
+                    acc["n"] += c["n"]
+                    acc["sum_us"] += c["mean"] * c["n"]
+                    acc["overflow"] += c["overflow"]
+                    acc["min"] = c["min"] if acc["min"] is None else min(acc["min"], c["min"])
+                    acc["max"] = c["max"] if acc["max"] is None else max(acc["max"], c["max"])
+                tw = lj["tick_work_us"]
+                if tw["n"]:
+                    ex["work_sum"] += tw["mean"] * tw["n"]
+                    ex["work_n"] += tw["n"]
+                    ex["work_max"] = tw["max"] if ex["work_max"] is None else max(ex["work_max"], tw["max"])
+            if aj:
+                ex["alloc_files"] += 1
+                for sec in ALLOC_SECTIONS:
+                    for what in ("allocs", "frees"):
+                        ex["alloc"][sec][what] += aj[sec][what]
+                info["alloc_sleeps"] = aj["sleeps"]
+                info["alloc_in_ticks"] = aj["in_ticks"]["allocs"]
+            ex["replays"].append(info)
+            log("exec %d Hz replay %d: %s, %d wake-ups, %s (load %s)" % (
+                rate, k, info.get("final_state"), ticks, info.get("fault") or info.get("error") or "ok",
+                info["load"]))
+            if cyc and ticks > 0:
+                res, c, ccmd = run_cyclictest(cyc, period_us, ticks, cfg.exec_cpu)
                 cy["loads"].append(res["load_before"][0])
+                cy["cmds"].append(ccmd)
                 if res["rc"] != 0:
                     cy.setdefault("errors", []).append("exit %s: %s" % (res["rc"], res["err"][-300:]))
-                c = parse_cyclictest(res["out"])
                 for b, n in c["hist"].items():
                     cy_hist[b] = cy_hist.get(b, 0) + n
                 if c["min"] is not None:
                     cy["min"] = c["min"] if cy["min"] is None else min(cy["min"], c["min"])
                     cy["max"] = c["max"] if cy["max"] is None else max(cy["max"], c["max"])
                 cy["n"] += c["total"] or 0
-                cy["expected"] += int(round(max(1, round(chunk_s)) * rate))
+                cy["expected"] += ticks
                 cy["overflows"] += c["overflows"] or 0
-            log("exec %d Hz chunk %d/%d done (load %s)" % (rate, k + 1, cfg.exec_chunks, loadavg()[0]))
-        r = {"executive": lat_stats(ex_hist, ex["min"], ex["max"], ex["n"], period_us, ex["missed"]),
-             "allocations": ex["allocs"], "frees": ex["frees"], "rt_active": all(ex["rt"]) if ex["rt"] else False,
-             "faults": ex["faults"], "load_exec": ex["loads"], "errors": ex.get("errors", []),
-             "hist_exec": sorted(ex_hist.items())}
-        comp = {}
-        for kind, acc in ex["compute"].items():
-            if acc["ticks"]:
-                comp[kind] = {"ticks": acc["ticks"], "mean_us": acc["sum"] / acc["ticks"], "max_us": acc["max"],
-                              "p99_us_worst_chunk": max(acc["p99s"]) if acc["p99s"] else None}
-        r["compute_in_loop"] = comp
+                log("cyclictest %d Hz, %d loops: max %s us (load %s)" % (rate, ticks, c["max"], cy["loads"][-1]))
+            elif ticks == 0:
+                break   # a replay that ran no loop: a set-up failure, do not repeat it
+        r = {"executive": lat_stats(ex_hist, ex["min"], ex["max"], ex["n"], period_us, ex["missed"], ex["overflow"],
+                                    EXEC_LAT_BOUND_US),
+             "load_exec": ex["loads"], "replays": ex["replays"], "hist_exec": sorted(ex_hist.items()),
+             "rt_active": bool(ex["replays"]) and all(i.get("rt_active_json") == 1 for i in ex["replays"]),
+             "all_done": bool(ex["replays"]) and all(i.get("final_state") == "DONE" for i in ex["replays"]),
+             "tick_work": {"n": ex["work_n"], "mean_us": ex["work_sum"] / ex["work_n"] if ex["work_n"] else None,
+                           "max_us": ex["work_max"]}}
+        if shim_use:
+            complete = ex["alloc_files"] == len(ex["replays"]) and ex["alloc_files"] > 0
+            r["alloc"] = ex["alloc"]
+            r["allocations"] = ex["alloc"]["in_ticks"]["allocs"] if complete else None
+            r["frees"] = ex["alloc"]["in_ticks"]["frees"] if complete else None
+            if not complete:
+                r["alloc_error"] = "alloc_count.so wrote %d of %d files" % (ex["alloc_files"], len(ex["replays"]))
+        else:
+            r["allocations"] = None
+        cs = {}
+        for kind, acc in comp.items():
+            if not acc["n"]:
+                continue
+            h = acc["hist"]
+            def pq(q):
+                v = hist_pct_clamped(h, q, acc["overflow"], 20000, None, None)   # tenths of us, bound 2 ms
+                if v is not None and v >= 20000:
+                    return ">= 2000"   # among the ticks beyond the histogram's bound
+                return None if v is None else min(max(v / 10.0, acc["min"]), acc["max"])
+            cs[kind] = {"n": acc["n"], "mean_us": acc["sum_us"] / acc["n"], "min_us": acc["min"], "p50_us": pq(0.5),
+                        "p99_us": pq(0.99), "max_us": acc["max"], "overflow": acc["overflow"]}
+        r["compute_in_loop"] = cs
         if cyc:
-            # cyclictest skips the cycles that a late wake-up overran: expected - total.
+            # -l LOOPS: cyclictest skips the cycles that a late wake-up overran: loops asked - counted.
             r["cyclictest"] = lat_stats(cy_hist, cy["min"], cy["max"], cy["n"], period_us,
-                                        max(0, cy["expected"] - cy["n"]))
-            r["cyclictest"]["overflows"] = cy["overflows"]
+                                        max(0, cy["expected"] - cy["n"]), cy["overflows"], EXEC_LAT_BOUND_US)
             r["load_cyclictest"] = cy["loads"]
             r["errors_cyclictest"] = cy.get("errors", [])
+            r["cmds_cyclictest"] = cy["cmds"]
             r["hist_cyclictest"] = sorted(cy_hist.items())
             e, c = r["executive"], r["cyclictest"]
             r["ratio_p99"] = e["p99"] / c["p99"] if e["p99"] is not None and c["p99"] else None
@@ -673,9 +846,10 @@ def bench_exec(cfg):
     # Per-tick compute outside the loop (no sleeping) and instruction counts under callgrind.
     out["ticks"] = {}
     vg = shutil.which("valgrind")
+    tplan = cfg.exec_plan
     for kind in ("joint", "line"):
         t = {}
-        res = run([exe, "ticks", plan, "--kind", kind, "--count", str(cfg.tick_count), "--rate", "1000"],
+        res = run([exb, "ticks", tplan, "--kind", kind, "--count", str(cfg.tick_count), "--rate", "1000"],
                   timeout=600)
         if res["rc"] == 0:
             j = json.loads(res["out"].strip().splitlines()[-1])
@@ -689,8 +863,8 @@ def bench_exec(cfg):
         if vg:
             cgout = os.path.join(cfg.work, "callgrind.%s.out" % kind)
             n = cfg.callgrind_ticks
-            res = run([vg, "--tool=callgrind", "--collect-atstart=no", "--callgrind-out-file=" + cgout, exe,
-                       "ticks", plan, "--kind", kind, "--count", str(n), "--rate", "1000"], timeout=1200)
+            res = run([vg, "--tool=callgrind", "--collect-atstart=no", "--callgrind-out-file=" + cgout, exb,
+                       "ticks", tplan, "--kind", kind, "--count", str(n), "--rate", "1000"], timeout=1200)
             ir = None
             if os.path.exists(cgout):
                 with open(cgout) as f:
@@ -702,8 +876,8 @@ def bench_exec(cfg):
                 t["instructions_total"] = ir
                 t["instructions_per_tick"] = ir / n
                 t["callgrind_cmd"] = ("valgrind --tool=callgrind --collect-atstart=no %s ticks %s --kind %s "
-                                      "--count %d --rate 1000" % (os.path.relpath(exe, REPO),
-                                                                  os.path.relpath(plan, REPO), kind, n))
+                                      "--count %d --rate 1000" % (os.path.relpath(exb, REPO),
+                                                                  os.path.relpath(tplan, REPO), kind, n))
             else:
                 t["callgrind_error"] = "exit %s: %s" % (res["rc"], res["err"][-300:])
         else:
@@ -719,17 +893,20 @@ def plot_exec(cfg, data):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     rates = sorted(data["rates"], key=int)
+    real = data.get("measured") == "executive"
     fig, axes = plt.subplots(1, len(rates), figsize=(6 * len(rates), 4), squeeze=False)
     for ax, rate in zip(axes[0], rates):
         r = data["rates"][rate]
-        for key, label, color in (("hist_exec", "exec_bench (executive tick code)", "tab:blue"),
-                                  ("hist_cyclictest", "cyclictest", "tab:gray")):
+        for key, label, color, ov in (
+                ("hist_exec", "executive (real: CAN over socketpair, LCM)" if real else
+                 "exec_bench (executive tick code)", "tab:blue", r.get("executive", {}).get("overflow") or 0),
+                ("hist_cyclictest", "cyclictest", "tab:gray", (r.get("cyclictest") or {}).get("overflow") or 0)):
             h = r.get(key)
             if not h:
                 continue
             xs = [b for b, _ in h]
-            total = sum(c for _, c in h)
-            # survival function: share of wake-ups later than x
+            total = sum(c for _, c in h) + ov
+            # survival function: share of wake-ups at least this late (overflows beyond the last bin)
             acc, ys = total, []
             for _, c in h:
                 ys.append(acc / total)
@@ -739,8 +916,15 @@ def plot_exec(cfg, data):
         ax.set_yscale("log")
         ax.set_xlabel("wake-up latency [us] (log)")
         ax.set_ylabel("share of wake-ups at least this late")
-        ax.set_title("%s Hz, %g s each, SCHED_FIFO 80, alternating in %d chunks" % (rate, data["seconds"],
-                                                                                   data["chunks"]), fontsize=9)
+        if real:
+            n = (r.get("executive") or {}).get("samples") or 0
+            k = len(r.get("replays", []))
+            title = "%s Hz, %d wake-ups (%.0f s) each, FIFO 80; %d replay%s, each followed by cyclictest" % (
+                rate, n, n / float(rate), k, "" if k == 1 else "s")
+        else:
+            title = "%s Hz, %g s each, SCHED_FIFO 80, alternating in %d chunks" % (rate, data["seconds"],
+                                                                                 data.get("chunks", 0))
+        ax.set_title(title, fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
     fig.tight_layout()
@@ -1035,6 +1219,159 @@ def report(cfg, sections, before_sections):
                                                                            REPO)))
 
 
+def fmt_lat(s, key):
+    """A latency figure of lat_stats(); >= bound when it lies among the overflow."""
+    v = s.get(key)
+    if v is None:
+        return "-"
+    if key != "max" and s.get("bound_us") and v >= s["bound_us"] and (s.get("overflow") or 0) > 0:
+        return ">= %d" % s["bound_us"]
+    return fmt(v)
+
+
+def exec_report(E):
+    """Section 2 of RESULTS.md and its rows of the targets table. Data of
+    before this section measured the real executive (bench/exec_bench's own
+    loop, no "measured" key) give only their tick rows and their old labels."""
+    md, table = [], []
+    if E.get("measured") != "executive":
+        md += ["Data from bench/exec_bench's bus-less loop (before the real executive was measured).", ""]
+        r1 = E["rates"].get("1000", {})
+        if r1.get("ratio_p99") is not None:
+            table.append(("exec p99 / cyclictest p99 at 1 kHz", "%.2f (%s / %s us)" % (
+                r1["ratio_p99"], r1["executive"]["p99"], r1["cyclictest"]["p99"]), "<= 1.5",
+                r1["ratio_p99"] <= TARGETS["exec_p99_ratio"]))
+        allocs = sum(r["allocations"] for r in E["rates"].values())
+        table.append(("heap allocations in the loop", str(allocs), "0", allocs == 0))
+    else:
+        em = E["machine"]
+        pin = ("the executive and cyclictest pinned to CPU %s, the sim to CPU %s" % (E["exec_cpu"], E["sim_cpu"])
+               if E.get("exec_cpu") is not None else "no CPU pinning")
+        simprio = ("SCHED_FIFO %d (below the executive's 80, so that the stand-in for the hardware is not "
+                   "descheduled for tens of ms on this shared machine: at SCHED_OTHER, 1 kHz replays under load "
+                   "faulted after 50 ticks without feedback)" % E["sim_fifo"] if E.get("sim_fifo") else "SCHED_OTHER")
+        stop = ("each replay stopped after %g s by SIGINT to the executive (quick run: its FAULT path)" %
+                E["stop_after_s"] if E.get("stop_after_s") else "whole replays of the plan")
+        md += ["Run %s. **What is measured**: the real executive, `build/bin/executive --realtime-priority try "
+               "--latency-out FILE` (SCHED_FIFO 80 + mlockall, clock_nanosleep TIMER_ABSTIME), replaying `%s` "
+               "(scene `%s`; %s; %s) in real time, not lockstep, against the real sim "
+               "(`build/bin/sim`, real time, physics at 1 kHz) via `tools/dev/replay_local.py --realtime "
+               "--lcm-netns`. Its CAN I/O goes over a SOCK_SEQPACKET socketpair carrying whole CAN frames "
+               "(`--can fd:N`), **not a CAN bus** (this host's kernel has no CAN; the vcan runs are in the VM, "
+               "issue 3); its LCM I/O is real (EXEC_STATUS, UR5E_JOINT_STATE every tick, EXEC_COMMAND "
+               "subscribed; the sim publishes too) inside a private network namespace (`unshare -n`, lo "
+               "multicast + route, `udpm://239.255.76.67:7667?ttl=0`). The sim runs at %s; %s; %s. Wake-up "
+               "latency = actual minus planned wake-up time of every tick (executive/run.c, 1 us bins to 20 ms, "
+               "exact min/max). After each replay cyclictest (rt-tests) ran on the same CPU with the same "
+               "interval, priority (FIFO 80), mlockall and as many loops as the replay had wake-ups "
+               "(`cyclictest -t 1 -p 80 --policy=fifo -m -q -i PERIOD -l N -h 20000 -a CPU`)." % (
+                   em["date"], E["plan"], E["scene"], "made by `%s`" % E["plan_source"] if E.get(
+                       "plan_source", "").startswith("build/") else "given by " + E.get("plan_source", "?"),
+                   E.get("plan_check", "").split(": valid: ")[-1],
+                   simprio, pin, stop), ""]
+        rows = []
+        for rate in sorted(E["rates"], key=int):
+            r = E["rates"][rate]
+            for who, key, lk in (("executive", "executive", "load_exec"), ("cyclictest", "cyclictest",
+                                                                             "load_cyclictest")):
+                st = r.get(key)
+                if not st:
+                    continue
+                rows.append([rate + " Hz", who, st["min"], fmt_lat(st, "p50"), fmt_lat(st, "p99"),
+                             fmt_lat(st, "p999"), st["max"], st["samples"], st["missed"], st["later_than_period"],
+                             "%.1f-%.1f" % (min(r[lk]), max(r[lk])) if r.get(lk) else "-"])
+        md.append(md_table(["rate", "program", "min us", "median us", "p99 us", "p99.9 us", "max us", "wake-ups",
+                            "missed deadlines", "later than 1 period", "load"], rows))
+        md += ["Missed deadlines: the executive counts ticks whose work ended after the next deadline (run.c's "
+               "rule, the schedule then restarts from now); for cyclictest it is the loops it skipped after "
+               "overruns (loops asked - loops measured). Load: 1-minute load average before each replay / each "
+               "cyclictest run (2 cores).", ""]
+        rr = []
+        for rate in sorted(E["rates"], key=int):
+            r = E["rates"][rate]
+            al = r.get("alloc") or {}
+            states = {}
+            for i in r.get("replays", []):
+                states[i.get("final_state") or "?"] = states.get(i.get("final_state") or "?", 0) + 1
+            rr.append([rate + " Hz", r.get("ratio_p99"), r.get("ratio_max"),
+                       "-" if r.get("allocations") is None else "%d (frees %d)" % (r["allocations"], r["frees"]),
+                       "%s / %s / %s" % tuple((al.get(k) or {}).get("allocs", "-") for k in (
+                           "before_first_sleep", "after_last_sleep", "other_threads_after_first_sleep")),
+                       ", ".join("%d %s" % (n, st) for st, n in sorted(states.items())),
+                       "yes" if r["rt_active"] else "NO"])
+        md.append(md_table(["rate", "p99 ratio exec/cyclictest", "max ratio", "heap allocations in the loop",
+                            "set-up / exit / other threads", "replays", "SCHED_FIFO + mlockall"], rr))
+        md += ["Heap allocations: `build/bench/alloc_count.so` (bench/alloc_count.c) preloaded into the executive "
+               "only (`LD_PRELOAD`) interposes malloc, calloc, realloc, free, posix_memalign, aligned_alloc, "
+               "memalign, valloc, pvalloc and clock_nanosleep; a call by the thread that sleeps, between the "
+               "return of one of its sleeps and its next sleep, is in the loop. Calls before the first sleep "
+               "(set-up), after the last sleep (the last tick and the exit path) and on threads that never "
+               "sleep are counted apart (the column beside it). Positive control: tests/bench runs "
+               "build/bench/alloc_probe, which allocates inside its own clock_nanosleep loop, and checks the "
+               "counts against its parameters.%s" % (" " + E["alloc_note"] if E.get("alloc_note") else ""), ""]
+        tr = []
+        for rate in sorted(E["rates"], key=int):
+            r = E["rates"][rate]
+            for kind in EXEC_KINDS:
+                c = r.get("compute_in_loop", {}).get(kind)
+                if c:
+                    tr.append([rate + " Hz", kind, c["n"], c["mean_us"], c["p50_us"], c["p99_us"], c["max_us"]])
+            tw = r.get("tick_work") or {}
+            if tw.get("n"):
+                tr.append([rate + " Hz", "whole tick (any kind)", tw["n"], tw["mean_us"], "-", "-", tw["max_us"]])
+        md.append(md_table(["rate", "segment kind", "ticks", "mean us", "median us", "p99 us", "max us"], tr))
+        md += ["Per-tick compute time in the real loop: from the wake-up to the end of the send (CAN feedback "
+               "drained, LCM polled, node checks, exec_core_tick, setpoints + SYNC written), by the kind of "
+               "segment the tick started in (idle: not RUNNING, e.g. waiting for the nodes at start-up or the "
+               "hold after the end, or a pick/place event); 0.1 us bins. The whole tick adds heartbeat, flight "
+               "recorder, EXEC_STATUS and UR5E_JOINT_STATE publishing. Without I/O (exec_core_tick alone) and "
+               "instruction counts:", ""]
+        tk = []
+        for kind in ("joint", "line"):
+            t = E["ticks"].get(kind, {})
+            tk.append([kind, t.get("native_p50_us"), t.get("native_mean_us"), t.get("native_p99_us"),
+                       t.get("instructions_per_tick"), t.get("callgrind_ticks"), t.get("load")])
+        md.append(md_table(["segment", "compute us median (no sleep, no I/O)", "mean", "p99",
+                            "instructions / tick (callgrind)", "ticks collected", "load"], tk))
+        md += ["`build/bench/exec_bench ticks %s` (bench/exec_bench.c): exec_core_tick() alone on a simulated arm "
+               "(tests/executive/test_util.h), no sleeping; instructions: `valgrind --tool=callgrind "
+               "--collect-atstart=no` with CALLGRIND_TOGGLE_COLLECT around exec_core_tick() of ticks in that "
+               "segment kind only; total Ir / ticks. Earlier versions of this section measured "
+               "exec_bench's bus-less copy of the loop; its figures stay in bench/data/before/exec.json and are "
+               "not comparable with the real executive's." % E.get("tick_plan", ""), ""]
+        md += ["![executive latency](exec_latency.png)", ""]
+        r1 = E["rates"].get("1000", {})
+        if r1.get("ratio_p99") is not None:
+            table.append(("real executive p99 / cyclictest p99 at 1 kHz", "%.2f (%s / %s us)" % (
+                r1["ratio_p99"], fmt_lat(r1["executive"], "p99"), fmt_lat(r1["cyclictest"], "p99")), "<= 1.5",
+                r1["ratio_p99"] <= TARGETS["exec_p99_ratio"]))
+        al = [r.get("allocations") for r in E["rates"].values()]
+        if al and all(a is not None for a in al):
+            table.append(("heap allocations in the real executive's loop (alloc_count.so)", str(sum(al)), "0",
+                          sum(al) == 0))
+        else:
+            table.append(("heap allocations in the real executive's loop (alloc_count.so)", "not measured", "0",
+                          "not measured"))
+    for kind in ("joint", "line"):
+        t = E["ticks"].get(kind, {})
+        if t.get("native_p50_us") is not None:
+            table.append(("tick compute, %s segment (median / p99)" % kind, "%.1f / %.1f us" % (
+                t["native_p50_us"], t["native_p99_us"]), "<= 20 us",
+                t["native_p99_us"] <= TARGETS["tick_compute_us"]))
+        if t.get("instructions_per_tick") is not None:
+            table.append(("tick instructions, %s segment" % kind, "%.0f" % t["instructions_per_tick"],
+                          "<= 50000", t["instructions_per_tick"] <= TARGETS["tick_instructions"]))
+    if E.get("measured") == "executive":
+        r1 = E["rates"].get("1000", {}).get("compute_in_loop", {})
+        for kind in ("joint", "line"):
+            c = r1.get(kind)
+            if c:
+                ok = isinstance(c["p99_us"], (int, float)) and c["p99_us"] <= TARGETS["tick_compute_us"]
+                table.append(("tick compute in the real 1 kHz loop incl. CAN/LCM I/O, %s (median / p99)" % kind,
+                              "%s / %s us" % (fmt(c["p50_us"]), fmt(c["p99_us"])), "<= 20 us", ok))
+    return md, table
+
+
 def report_md(cfg, sections, before_map, before_dates):
     m = machine_info()
     P = sections.get("planner")
@@ -1166,70 +1503,9 @@ def report_md(cfg, sections, before_map, before_dates):
     elif E.get("skipped"):
         md += ["Skipped: %s" % E["skipped"], ""]
     else:
-        em = E["machine"]
-        md += ["Run %s on plan `%s`. **What is measured**: `build/bench/exec_bench` (bench/exec_bench.c) runs the "
-               "executive's own tick code (`exec_core_tick`, libexecutive.a) in a fixed-rate loop paced exactly as "
-               "executive/run.c paces it (CLOCK_MONOTONIC, clock_nanosleep TIMER_ABSTIME, missed deadline -> "
-               "schedule restarted), SCHED_FIFO 80 + mlockall via the executive's `rt_setup()`, on feedback from "
-               "a simulated arm (tests/executive/test_util.h), **without the CAN/LCM I/O** of run.c (the "
-               "executive has no bus-less bench mode yet; requested). cyclictest (rt-tests) ran with the same "
-               "interval, priority (FIFO 80), mlockall and total duration, alternating with it in %d chunks of "
-               "%g s. Latency = actual minus planned wake-up time, 1 us histogram bins." % (
-                   em["date"], E["plan"], E["chunks"], E["seconds"] / E["chunks"]), ""]
-        rows = []
-        for rate in sorted(E["rates"], key=int):
-            r = E["rates"][rate]
-            for who, key, lk in (("exec_bench", "executive", "load_exec"), ("cyclictest", "cyclictest",
-                                                                             "load_cyclictest")):
-                s = r.get(key)
-                if not s:
-                    continue
-                rows.append([rate + " Hz", who, s["min"], s["p50"], s["p99"], s["p999"], s["max"], s["samples"],
-                             s["missed"], s["later_than_period"],
-                             "%.1f-%.1f" % (min(r[lk]), max(r[lk])) if r.get(lk) else "-"])
-        md.append(md_table(["rate", "program", "min us", "median us", "p99 us", "p99.9 us", "max us", "wake-ups",
-                            "missed deadlines", "later than 1 period", "load"], rows))
-        md += ["Missed deadlines: exec_bench counts ticks whose work ended after the next deadline (run.c's rule); "
-               "for cyclictest it is the cycles it skipped after overruns (expected - measured cycles).", ""]
-        rr = []
-        for rate in sorted(E["rates"], key=int):
-            r = E["rates"][rate]
-            rr.append([rate + " Hz", r.get("ratio_p99"), r.get("ratio_max"), r["allocations"],
-                       "yes" if r["rt_active"] else "NO"])
-        md.append(md_table(["rate", "p99 ratio exec/cyclictest", "max ratio", "heap allocations in loop",
-                            "SCHED_FIFO + mlockall"], rr))
-        md += ["Allocations: malloc/calloc/realloc/free interposed in exec_bench, counted only inside the loop "
-               "body (tick + simulated arm); the positive control (`--inject-alloc`) is checked by tests/bench.",
-               ""]
-        tr = []
-        for kind in ("joint", "line"):
-            t = E["ticks"].get(kind, {})
-            cl = E["rates"].get("1000", {}).get("compute_in_loop", {}).get(kind, {})
-            tr.append([kind, t.get("native_p50_us"), t.get("native_mean_us"), t.get("native_p99_us"),
-                       cl.get("mean_us"), cl.get("max_us"),
-                       t.get("instructions_per_tick"), t.get("callgrind_ticks"), t.get("load")])
-        md.append(md_table(["segment", "compute us median (no sleep)", "mean", "p99", "in 1 kHz loop: mean us",
-                            "max us",
-                            "instructions / tick (callgrind)", "ticks collected", "load"], tr))
-        md += ["Instructions: `valgrind --tool=callgrind --collect-atstart=no` with CALLGRIND_TOGGLE_COLLECT around "
-               "exec_core_tick() of ticks in that segment kind only; total Ir / ticks.", ""]
-        md += ["![executive latency](exec_latency.png)", ""]
-        r1 = E["rates"].get("1000", {})
-        if r1.get("ratio_p99") is not None:
-            table.append(("exec p99 / cyclictest p99 at 1 kHz", "%.2f (%s / %s us)" % (
-                r1["ratio_p99"], r1["executive"]["p99"], r1["cyclictest"]["p99"]), "<= 1.5",
-                r1["ratio_p99"] <= TARGETS["exec_p99_ratio"]))
-        for kind in ("joint", "line"):
-            t = E["ticks"].get(kind, {})
-            if t.get("native_p50_us") is not None:
-                table.append(("tick compute, %s segment (median / p99)" % kind, "%.1f / %.1f us" % (
-                    t["native_p50_us"], t["native_p99_us"]), "<= 20 us",
-                    t["native_p99_us"] <= TARGETS["tick_compute_us"]))
-            if t.get("instructions_per_tick") is not None:
-                table.append(("tick instructions, %s segment" % kind, "%.0f" % t["instructions_per_tick"],
-                              "<= 50000", t["instructions_per_tick"] <= TARGETS["tick_instructions"]))
-        allocs = sum(r["allocations"] for r in E["rates"].values())
-        table.append(("heap allocations in the loop", str(allocs), "0", allocs == 0))
+        md_e, rows_e = exec_report(E)
+        md += md_e
+        table += rows_e
     # ---------------- sim
     md += ["## 3. Simulation", ""]
     if not S:
@@ -1399,9 +1675,12 @@ def report_md(cfg, sections, before_map, before_dates):
            "# single pieces:",
            "build/bin/planner scenes/formation1.yaml -o /tmp/p.wpf --seed 1 --time-limit %g --algorithm paper"
            % cfg.time_limit,
-           "build/bench/exec_bench loop %s --rate 1000 --duration 15 --json /tmp/l.json --rt try" % os.path.relpath(
-               cfg.exec_plan, REPO),
-           "cyclictest -t 1 -p 80 --policy=fifo -m -q -i 1000 -D 15 -h 100000",
+           "build/bin/planner scenes/formation3.yaml -o /tmp/f3.wpf --seed 1",
+           "python3 tools/dev/replay_local.py scenes/formation3.yaml /tmp/f3.wpf --realtime --rate 1000 --lcm-netns "
+           "--exec-cpu 1 --sim-cpu 0 --sim-fifo 70 --out /tmp/rt --exec-arg=--latency-out "
+           "--exec-arg=/tmp/rt/latency.json --exec-env LD_PRELOAD=$PWD/build/bench/alloc_count.so "
+           "--exec-env ALLOC_COUNT_OUT=/tmp/rt/alloc.json",
+           "cyclictest -t 1 -p 80 --policy=fifo -m -q -i 1000 -l 50000 -h 20000 -a 1",
            "valgrind --tool=callgrind --collect-atstart=no build/bench/exec_bench ticks %s --kind line --count 2000"
            % os.path.relpath(cfg.exec_plan, REPO),
            "build/bin/sim scenes/formation5.yaml --no-can --duration 10 --report /tmp/r.json",
@@ -1431,7 +1710,23 @@ def main():
     cfg.seeds = list(range(1, ns + 1))
     cfg.time_limit = float(env("BENCH_TIME_LIMIT") or (5 if q else 10))
     cfg.exec_seconds = float(env("BENCH_EXEC_SECONDS") or (4 if q else 60))
-    cfg.exec_chunks = int(env("BENCH_EXEC_CHUNKS") or (2 if q else 4))
+    # The loop: real-time replays of a formation plan (planned here, --seed 1) by
+    # the real executive against the real sim until BENCH_EXEC_SECONDS of ticks,
+    # each followed by cyclictest for as many loops. Quick runs stop each replay
+    # (SIGINT to the executive) after BENCH_EXEC_STOP_AFTER s; full runs replay
+    # whole plans.
+    cfg.exec_scene = os.path.abspath(env("BENCH_EXEC_SCENE") or os.path.join(REPO, "scenes", "formation3.yaml"))
+    cfg.exec_loop_plan = os.path.abspath(env("BENCH_EXEC_LOOP_PLAN")) if env("BENCH_EXEC_LOOP_PLAN") else None
+    cfg.exec_stop_after = float(env("BENCH_EXEC_STOP_AFTER") or (cfg.exec_seconds + 1.5 if q else 0))
+    cfg.exec_max_replays = int(env("BENCH_EXEC_MAX_REPLAYS") or 6)
+    cfg.exec_replay_cap_s = int(env("BENCH_EXEC_REPLAY_CAP_S") or 600)
+    # The executive and cyclictest on one CPU, the sim on another, the sim at
+    # SCHED_FIFO below the executive (BENCH_EXEC_CPU=none: no pinning; BENCH_SIM_FIFO=0: the sim at SCHED_OTHER).
+    ncpu = os.cpu_count() or 1
+    ec = env("BENCH_EXEC_CPU") or ("1" if ncpu >= 2 else "none")
+    cfg.exec_cpu = None if ec == "none" else int(ec)
+    cfg.sim_cpu = None if cfg.exec_cpu is None else (0 if cfg.exec_cpu != 0 else 1)
+    cfg.sim_fifo = int(env("BENCH_SIM_FIFO") or 70)
     cfg.sim_seconds = float(env("BENCH_SIM_SECONDS") or (1 if q else 10))
     cfg.tick_count = int(env("BENCH_TICKS") or (2000 if q else 20000))
     cfg.callgrind_ticks = int(env("BENCH_CALLGRIND_TICKS") or (200 if q else 2000))

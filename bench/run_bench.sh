@@ -2,8 +2,11 @@
 # make bench: runs bench/bench.py with the project venv (tools/venv.sh makes it).
 # Environment: BENCH_QUICK=1, BENCH_ONLY="planner exec sim e2e", BENCH_OUT=DIR,
 # BENCH_SEEDS, BENCH_FORMATIONS, BENCH_TIME_LIMIT, BENCH_EXEC_SECONDS,
-# BENCH_EXEC_CHUNKS, BENCH_SIM_SECONDS, BENCH_TICKS, BENCH_CALLGRIND_TICKS,
-# BENCH_EXEC_PLAN, BENCH_VM=0 (no VM runs), BUILD (default build),
+# BENCH_EXEC_SCENE (loop replays, default scenes/formation3.yaml), BENCH_EXEC_LOOP_PLAN (instead of
+# planning it), BENCH_EXEC_STOP_AFTER (s per replay; quick default), BENCH_EXEC_MAX_REPLAYS,
+# BENCH_EXEC_CPU (CPU of executive + cyclictest, default 1; none), BENCH_SIM_FIFO (default 70; 0 = off),
+# BENCH_SIM_SECONDS, BENCH_TICKS, BENCH_CALLGRIND_TICKS,
+# BENCH_EXEC_PLAN (exec_bench ticks), BENCH_VM=0 (no VM runs), BUILD (default build),
 # BENCH_E2E_VM=0 (end to end natively only; the VM table of the last run is kept),
 # BENCH_E2E_CAP_S (VM replay cap), BENCH_E2E_NATIVE_CAP_S (native replay cap).
 set -u

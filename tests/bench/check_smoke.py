@@ -5,6 +5,7 @@ into a scratch directory. Prints TAP lines; asserts no
 timing, only that every stage produced well-formed, self-consistent output."""
 import argparse
 import json
+import math
 import os
 import shutil
 import sqlite3
@@ -91,11 +92,128 @@ def parser_unit():
           "planner parser: a run killed by a signal is a crash, not a solution", str(r))
 
 
+def check_latency_json(j, name, rate):
+    """A real-time --latency-out file: counts add up, percentiles in order."""
+    w = j.get("wake_latency_us")
+    if not check(j.get("mode") == "realtime" and isinstance(w, dict) and isinstance(j.get("feedback_wait_us"), str),
+                 "%s: real-time file with the wake-up latency (feedback wait: not measured)" % name, str(j)[:300]):
+        return
+    check(abs(j["rate_hz"] - rate) < 1e-9 and abs(j["period_us"] - 1e6 / rate) < 1e-6,
+          "%s: rate and period as run" % name, "%s %s" % (j["rate_hz"], j["period_us"]))
+    hn = sum(c for _, c in w["hist"])
+    check(w["n"] > 0 and hn + w["overflow"] == w["n"], "%s: latency bins + overflow = samples" % name,
+          "%d + %d vs %d" % (hn, w["overflow"], w["n"]))
+    check(w["n"] + j["sleeps_interrupted"] == j["wakeups"], "%s: samples + interrupted sleeps = wake-ups" % name,
+          "%d + %d vs %d" % (w["n"], j["sleeps_interrupted"], j["wakeups"]))
+    check(w["min"] <= w["p50"] <= w["p99"] <= w["p999"] <= w["max"] and w["min"] <= w["mean"] <= w["max"],
+          "%s: latency min <= p50 <= p99 <= p99.9 <= max, mean within" % name, str({k: w[k] for k in (
+              "min", "p50", "p99", "p999", "max", "mean")}))
+    # The same percentile from the bins, computed here: the lower edge of the bin holding sample ceil(q n).
+    for q, key in ((0.5, "p50"), (0.99, "p99")):
+        need, acc, edge = max(1, math.ceil(q * w["n"])), 0, None
+        for b, c in sorted(w["hist"]):
+            acc += c
+            if acc >= need:
+                edge = b
+                break
+        want = min(max(edge, w["min"]), w["max"]) if edge is not None else None
+        check(want is not None and abs(want - w[key]) < 1e-3, "%s: %s equals the one computed from the bins" % (
+            name, key), "%s vs %s" % (w[key], want))
+    comp = j["compute_us"]
+    cn = sum(comp[k]["n"] for k in ("joint", "line", "grip", "idle"))
+    check(cn == j["wakeups"] and j["tick_work_us"]["n"] == j["wakeups"],
+          "%s: one compute sample per tick, by segment kind (joint/line/grip/idle)" % name,
+          "%d, %d vs %d" % (cn, j["tick_work_us"]["n"], j["wakeups"]))
+    bad = []
+    for k in ("joint", "line", "grip", "idle"):
+        c = comp[k]
+        if c["n"] == 0:
+            continue
+        if sum(x for _, x in c["hist"]) + c["overflow"] != c["n"] or not (
+                c["min"] <= c["p50"] <= c["p99"] <= c["max"]):
+            bad.append(k)
+    check(not bad, "%s: compute histograms add up and are ordered" % name, str(bad))
+    check(comp["joint"]["n"] > 0 and comp["line"]["n"] > 0,
+          "%s: joint and line ticks both measured (the one-piece plan has both)" % name,
+          "%d joint, %d line" % (comp["joint"]["n"], comp["line"]["n"]))
+
+
+def alloc_probe_control(build, scratch):
+    """alloc_count.so's positive control: heap calls inside alloc_probe's own
+    clock_nanosleep loop, expected counts from its parameters (alloc_probe.c)."""
+    shim = os.path.join(build, "bench", "alloc_count.so")
+    probe = os.path.join(build, "bench", "alloc_probe")
+    outp = os.path.join(scratch, "probe_alloc.json")
+    ticks, rounds, thread_allocs = 6, 3, 4
+    env = dict(os.environ, LD_PRELOAD=shim, ALLOC_COUNT_OUT=outp)
+    res = subprocess.run([probe, str(ticks), str(rounds), str(thread_allocs)], env=env, capture_output=True,
+                         text=True, timeout=60)
+    if not check(res.returncode == 0 and os.path.exists(outp), "alloc_count.so: alloc_probe ran and the counts "
+                 "were written", "exit %d: %s" % (res.returncode, res.stderr[-300:])):
+        return
+    j = json.load(open(outp))
+    # Rounds after the last sleep are the exit path: (ticks - 1) rounds of 5 allocation calls and 4 frees.
+    want = {"allocs": (ticks - 1) * rounds * 5, "frees": (ticks - 1) * rounds * 4}
+    check(j["in_ticks"] == want, "alloc_count.so counts every heap call between two sleeps (malloc, calloc, "
+          "realloc, posix_memalign, aligned_alloc, free)", "%s vs %s" % (j["in_ticks"], want))
+    check(j["sleeps"] == ticks and j["sleeping_threads"] == 1, "alloc_count.so counts the sleeps",
+          "%s sleeps, %s threads" % (j["sleeps"], j["sleeping_threads"]))
+    check(j["other_threads_after_first_sleep"] == {"allocs": thread_allocs, "frees": thread_allocs},
+          "alloc_count.so counts a thread that never sleeps apart", str(j["other_threads_after_first_sleep"]))
+    check(j["after_last_sleep"]["allocs"] >= rounds * 5 + 2 and j["before_first_sleep"]["allocs"] >= 1,
+          "alloc_count.so: the last tick and the exit path, and the set-up, are not in the loop's count", str(j))
+    # No sleep at all: nothing is in the loop.
+    res = subprocess.run([probe, "1", "0", "0"], env=env, capture_output=True, text=True, timeout=60)
+    j = json.load(open(outp)) if os.path.exists(outp) else {}
+    check(res.returncode == 0 and j.get("in_ticks") == {"allocs": 0, "frees": 0},
+          "alloc_count.so: a loop without heap calls counts 0", str(j))
+
+
+def latency_out_lockstep(build, scratch):
+    """--latency-out in lockstep: the feedback wait instead of the wake-up latency, labelled."""
+    rout = os.path.join(scratch, "lockstep")
+    lat = os.path.join(rout, "latency.json")
+    env = dict(os.environ, BUILD=build)
+    res = subprocess.run([sys.executable, os.path.join(REPO, "tools", "dev", "replay_local.py"),
+                          os.path.join(REPO, "scenes", "formation1.yaml"),
+                          os.path.join(REPO, "tests", "wpf", "good", "one_piece.wpf"), "--out", rout,
+                          "--exec-arg=--latency-out", "--exec-arg=" + lat], env=env, capture_output=True, text=True,
+                         timeout=300)
+    if not check(res.returncode == 0 and os.path.exists(lat), "lockstep replay with --latency-out: DONE, file written",
+                 "exit %d: %s" % (res.returncode, (res.stdout + res.stderr)[-300:])):
+        return
+    j = json.load(open(lat))
+    fw = j.get("feedback_wait_us")
+    check(j["mode"] == "lockstep" and isinstance(j.get("wake_latency_us"), str) and
+          j["wake_latency_us"].startswith("not measured") and isinstance(fw, dict) and
+          "feedback" in j.get("feedback_wait_what", ""),
+          "lockstep file: feedback wait labelled, wake-up latency 'not measured'", str(j)[:300])
+    if isinstance(fw, dict):
+        check(fw["n"] > 0 and sum(c for _, c in fw["hist"]) + fw["overflow"] == fw["n"] and
+              fw["min"] <= fw["p50"] <= fw["p99"] <= fw["max"] and j["final_state"] == "DONE" and
+              j["wakeups"] == 0 and j["missed_deadlines"] == 0,
+              "lockstep file: feedback-wait histogram adds up, DONE, no clock wake-ups", str(fw)[:300])
+
+
+def latency_out_bad_path(build, scratch):
+    """A --latency-out path that cannot be created fails at start-up (exit 1), naming it."""
+    bad = os.path.join(scratch, "no-such-dir", "lat.json")
+    res = subprocess.run([os.path.join(build, "bin", "executive"), "--can", "fd:1000",
+                          os.path.join(REPO, "tests", "wpf", "good", "one_piece.wpf"), "--no-lcm",
+                          "--realtime-priority", "off", "--latency-out", bad], capture_output=True, text=True,
+                         timeout=60)
+    check(res.returncode == 1 and "--latency-out" in res.stderr and bad in res.stderr and
+          "fd:1000" not in res.stderr and not os.path.exists(bad),
+          "executive --latency-out into a missing directory: exit 1 at start-up, the path named",
+          "exit %d: %s" % (res.returncode, res.stderr[-300:]))
+
+
 def run_all(build, scratch, out):
     parser_unit()
     env = dict(os.environ)
     env.update({"BENCH_OUT": out, "BENCH_QUICK": "1", "BENCH_FORMATIONS": "formation3", "BENCH_SEEDS": "1",
-                "BENCH_TIME_LIMIT": "2", "BENCH_EXEC_SECONDS": "0.5", "BENCH_EXEC_CHUNKS": "1",
+                "BENCH_TIME_LIMIT": "2", "BENCH_EXEC_SECONDS": "0.5",
+                "BENCH_EXEC_SCENE": "scenes/formation1.yaml", "BENCH_EXEC_LOOP_PLAN": "tests/wpf/good/one_piece.wpf",
                 "BENCH_SIM_SECONDS": "0.2", "BENCH_TICKS": "200", "BENCH_CALLGRIND_TICKS": "20", "BENCH_VM": "0",
                 "BENCH_ONLY": "planner,exec,sim,e2e", "BENCH_WORK": os.path.join(scratch, "work"), "BUILD": os.path.relpath(build, REPO)})
     res = subprocess.run([sys.executable, os.path.join(REPO, "bench", "bench.py")], env=env, cwd=REPO,
@@ -152,40 +270,56 @@ def run_all(build, scratch, out):
           open(os.path.join(out, "planner_time_boxplot.png"), "rb").read(8) == b"\x89PNG\r\n\x1a\n",
           "planner box plot is a PNG")
 
-    # --- executive
+    # --- executive: the real executive's loop (quick: each replay stopped by SIGINT after 2 s)
     E = json.load(open(os.path.join(out, "data", "exec.json")))
+    check(E.get("measured") == "executive", "exec: the real executive was measured", str(E.get("skipped", ""))[:300])
+    exe = os.path.join(build, "bin", "executive")
+    asan_exec = built_with_asan(exe)
     for rate in ("500", "1000"):
-        r = E["rates"][rate]
-        hist_n = sum(c for _, c in r["hist_exec"])
-        check(r["executive"]["samples"] > 0 and hist_n == r["executive"]["samples"],
-              "exec %s Hz: latency histogram adds up to the wake-ups" % rate,
-              "%d vs %d" % (hist_n, r["executive"]["samples"]))
-        s = r["executive"]
-        check(s["min"] is not None and s["min"] <= s["p50"] + 1 and s["p50"] <= s["p99"] <= s["p999"] and
-              s["p999"] <= s["max"] + 1, "exec %s Hz: min <= median <= p99 <= p99.9 <= max" % rate, str(s))
-        if r["allocations"] >= 0:
-            check(r["allocations"] == 0, "exec %s Hz: no heap allocation in the loop" % rate,
-                  "%d allocations" % r["allocations"])
+        r = E.get("rates", {}).get(rate)
+        if not check(r is not None and r.get("replays"), "exec %s Hz: at least one real-time replay" % rate):
+            continue
+        n_sum = 0
+        for i, info in enumerate(r["replays"]):
+            lat = os.path.join(REPO, info["out_dir"], "latency.json")
+            if not check(os.path.exists(lat), "exec %s Hz replay %d: --latency-out file written" % (rate, i + 1),
+                         info.get("error", "")):
+                continue
+            j = json.load(open(lat))
+            check_latency_json(j, "exec %s Hz replay %d" % (rate, i + 1), int(rate))
+            log = open(os.path.join(REPO, info["out_dir"], "executive.log")).read()
+            check(j["final_state"] == "FAULT" and "stopped by signal 2" in log and
+                  "final state FAULT" in log,
+                  "exec %s Hz replay %d: written after the FAULT of the SIGINT that stopped it" % (rate, i + 1),
+                  "%s; %s" % (j["final_state"], log[-300:]))
+            n_sum += j["wake_latency_us"]["n"]
+        hist_n = sum(c for _, c in r["hist_exec"]) + r["executive"]["overflow"]
+        check(r["executive"]["samples"] == n_sum and hist_n == n_sum,
+              "exec %s Hz: merged histogram adds up to the replays' wake-ups" % rate,
+              "%d / %d vs %d" % (r["executive"]["samples"], hist_n, n_sum))
+        st = r["executive"]
+        check(st["min"] is not None and st["min"] <= st["p50"] <= st["p99"] <= st["p999"] <= st["max"],
+              "exec %s Hz: merged min <= median <= p99 <= p99.9 <= max" % rate, str(st))
+        if asan_exec:
+            print("ok - exec %s Hz: heap calls in the loop # SKIP executive built with ASan (SAN=1)" % rate)
+        else:
+            al = r.get("alloc") or {}
+            check(r.get("allocations") == 0 and r.get("frees") == 0,
+                  "exec %s Hz: no heap call in the real executive's loop (alloc_count.so)" % rate, str(al))
+            check((al.get("before_first_sleep") or {}).get("allocs", 0) > 0,
+                  "exec %s Hz: alloc_count.so saw the executive's set-up allocations" % rate, str(al))
         if shutil.which("cyclictest"):
             c = r.get("cyclictest", {})
             cn = sum(n for _, n in r.get("hist_cyclictest", []))
-            check(c.get("samples", 0) > 0 and cn + (c.get("overflows") or 0) == c["samples"],
+            check(c.get("samples", 0) > 0 and cn + (c.get("overflow") or 0) == c["samples"],
                   "cyclictest %s Hz: histogram parsed and adds up to its cycle count" % rate,
-                  "%s + %s vs %s" % (cn, c.get("overflows"), c.get("samples")))
+                  "%s + %s vs %s" % (cn, c.get("overflow"), c.get("samples")))
+            check(c.get("samples") == n_sum, "cyclictest %s Hz: as many loops as the executive's wake-ups" % rate,
+                  "%s vs %s" % (c.get("samples"), n_sum))
+    alloc_probe_control(build, scratch)
+    latency_out_lockstep(build, scratch)
+    latency_out_bad_path(build, scratch)
     exe = os.path.join(build, "bench", "exec_bench")
-    jp = os.path.join(scratch, "inject.json")
-    res = subprocess.run([exe, "loop", os.path.join(REPO, "tests", "wpf", "good", "one_piece.wpf"), "--rate", "1000",
-                          "--duration", "0.05", "--json", jp, "--rt", "off", "--inject-alloc"], capture_output=True,
-                         text=True, timeout=60)
-    if os.path.exists(jp):
-        j = json.load(open(jp))
-        if j["allocations_in_loop"] < 0:
-            print("ok - allocation counter positive control # SKIP built with a sanitizer that owns malloc")
-        else:
-            check(j["allocations_in_loop"] >= 1, "allocation counter sees a malloc injected into the loop",
-                  "counted %d" % j["allocations_in_loop"])
-    else:
-        check(False, "exec_bench --inject-alloc wrote its JSON", res.stderr[-300:])
     # callgrind cannot run an ASan binary (SAN=1): its instruction counts are
     # skipped then, everything else is still checked.
     asan = built_with_asan(exe)
