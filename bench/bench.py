@@ -745,6 +745,7 @@ def bench_exec(cfg):
             if lj:
                 w = lj["wake_latency_us"]
                 info.update({"wakeups": w["n"], "sleeps_interrupted": lj["sleeps_interrupted"],
+                             "wake_latency_max_us": w["max"],
                              "missed": lj["missed_deadlines"], "ticks": lj["ticks"],
                              "final_state_json": lj["final_state"], "rt_active_json": lj["rt_active"]})
                 ticks = w["n"]
@@ -919,7 +920,7 @@ def plot_exec(cfg, data):
         if real:
             n = (r.get("executive") or {}).get("samples") or 0
             k = len(r.get("replays", []))
-            title = "%s Hz, %d wake-ups (%.0f s) each, FIFO 80; %d replay%s, each followed by cyclictest" % (
+            title = "%s Hz: %d wake-ups (%.0f s) per program, FIFO 80, %d replay%s + cyclictest" % (
                 rate, n, n / float(rate), k, "" if k == 1 else "s")
         else:
             title = "%s Hz, %g s each, SCHED_FIFO 80, alternating in %d chunks" % (rate, data["seconds"],
@@ -1251,7 +1252,9 @@ def exec_report(E):
                    "descheduled for tens of ms on this shared machine: at SCHED_OTHER, 1 kHz replays under load "
                    "faulted after 50 ticks without feedback)" % E["sim_fifo"] if E.get("sim_fifo") else "SCHED_OTHER")
         stop = ("each replay stopped after %g s by SIGINT to the executive (quick run: its FAULT path)" %
-                E["stop_after_s"] if E.get("stop_after_s") else "whole replays of the plan")
+                E["stop_after_s"] if E.get("stop_after_s") else
+                "whole replays of the plan until at least %g s of ticks per rate (so more than that: the wake-ups "
+                "column)" % E["seconds"])
         md += ["Run %s. **What is measured**: the real executive, `build/bin/executive --realtime-priority try "
                "--latency-out FILE` (SCHED_FIFO 80 + mlockall, clock_nanosleep TIMER_ABSTIME), replaying `%s` "
                "(scene `%s`; %s; %s) in real time, not lockstep, against the real sim "
@@ -1301,12 +1304,21 @@ def exec_report(E):
                        "yes" if r["rt_active"] else "NO"])
         md.append(md_table(["rate", "p99 ratio exec/cyclictest", "max ratio", "heap allocations in the loop",
                             "set-up / exit / other threads", "replays", "SCHED_FIFO + mlockall"], rr))
+        bad = ["%s Hz replay %d: %s (largest wake-up latency of that replay %s us)" % (
+            rate, i + 1, info.get("fault") or ("%s%s" % (info.get("final_state") or "no final state",
+                                                       ": " + info["error"] if info.get("error") else "")),
+            fmt(info.get("wake_latency_max_us")))
+            for rate in sorted(E["rates"], key=int) for i, info in enumerate(E["rates"][rate].get("replays", []))
+            if info.get("final_state") != "DONE" and not E.get("stop_after_s")]
+        if bad:
+            md += ["Replays that did not end DONE (their ticks are in the figures above): " + "; ".join(bad) + ".",
+                   ""]
         md += ["Heap allocations: `build/bench/alloc_count.so` (bench/alloc_count.c) preloaded into the executive "
                "only (`LD_PRELOAD`) interposes malloc, calloc, realloc, free, posix_memalign, aligned_alloc, "
                "memalign, valloc, pvalloc and clock_nanosleep; a call by the thread that sleeps, between the "
                "return of one of its sleeps and its next sleep, is in the loop. Calls before the first sleep "
                "(set-up), after the last sleep (the last tick and the exit path) and on threads that never "
-               "sleep are counted apart (the column beside it). Positive control: tests/bench runs "
+               "sleep are counted apart (the column beside it; the other thread is liblcm's receive thread, which exists only with LCM and, started after `rt_setup()`, runs at SCHED_FIFO 80 on the loop's CPU too). Positive control: tests/bench runs "
                "build/bench/alloc_probe, which allocates inside its own clock_nanosleep loop, and checks the "
                "counts against its parameters.%s" % (" " + E["alloc_note"] if E.get("alloc_note") else ""), ""]
         tr = []
