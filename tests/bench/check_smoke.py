@@ -133,9 +133,10 @@ def check_latency_json(j, name, rate):
                 c["min"] <= c["p50"] <= c["p99"] <= c["max"]):
             bad.append(k)
     check(not bad, "%s: compute histograms add up and are ordered" % name, str(bad))
-    check(comp["joint"]["n"] > 0 and comp["line"]["n"] > 0,
-          "%s: joint and line ticks both measured (the one-piece plan has both)" % name,
-          "%d joint, %d line" % (comp["joint"]["n"], comp["line"]["n"]))
+    # The one-piece plan starts with a joint segment (a short replay may stop before its first line).
+    check(comp["joint"]["n"] > 0 and comp["idle"]["n"] > 0,
+          "%s: joint-segment and idle ticks (start-up, hold) measured apart" % name,
+          "%d joint, %d idle" % (comp["joint"]["n"], comp["idle"]["n"]))
 
 
 def alloc_probe_control(build, scratch):
