@@ -5,7 +5,7 @@ by a socketpair instead of a CAN bus.
     python3 tools/dev/replay_local.py SCENE PLAN [--out DIR] [--lcm-log] [--lcm-url URL] [--lcm-netns]
                                       [--rate HZ] [--realtime] [--sim-arg ARG] [--exec-arg ARG]
                                       [--exec-env NAME=VALUE] [--exec-cpu N] [--sim-cpu N]
-                                      [--sim-fifo PRIO] [--stop-after S]
+                                      [--sim-fifo PRIO] [--stop-after S] [--sim-prefix CMD]
 
 Why: on a host without vcan the only bus is the TCG VM, where a formation
 takes minutes; natively the same lockstep replay takes seconds, which is what
@@ -41,11 +41,16 @@ real-time mode faults after 50 ticks without feedback).
 shortened replay that ends by the executive's signal path (FAULT "stopped by
 signal", the hold, exit 1).
 
+--sim-prefix CMD runs the sim under CMD (split like a shell), e.g. 'valgrind
+--tool=callgrind --callgrind-out-file=/tmp/cg.out': instruction counts of the
+sim's physics on a real plan (lockstep waits for it).
+
 Writes OUT/report.json, OUT/sim.log, OUT/executive.log, OUT/status. Exit
 status: the executive's if nonzero, else the sim's.
 """
 import argparse
 import os
+import shlex
 import signal
 import socket
 import subprocess
@@ -103,6 +108,8 @@ def main():
                     help="run the sim at SCHED_FIFO priority PRIO (real time: a sim that is never descheduled)")
     ap.add_argument("--stop-after", type=float, default=None, metavar="S",
                     help="send SIGINT to the executive after S s of wall time (its signal path: FAULT, hold, exit)")
+    ap.add_argument("--sim-prefix", default="", metavar="CMD",
+                    help="run the sim under CMD, e.g. 'valgrind --tool=callgrind' (split like a shell)")
     ap.add_argument("--in-netns", action="store_true", help=argparse.SUPPRESS)
     a = ap.parse_args()
     exec_env = dict(os.environ)
@@ -161,7 +168,7 @@ def main():
                                stdout=subprocess.DEVNULL, stderr=open(os.path.join(out, "lcm-logger.log"), "w"))
         time.sleep(0.3)
     lock = [] if a.realtime else ["--lockstep"]
-    sim_cmd = [os.path.join(bindir, "sim"), a.scene, "--can", "fd:%d" % s_sim.fileno()] + lock + [
+    sim_cmd = shlex.split(a.sim_prefix) + [os.path.join(bindir, "sim"), a.scene, "--can", "fd:%d" % s_sim.fileno()] + lock + [
                "--rate", str(a.rate), "--report", os.path.join(out, "report.json")]
     if publish:
         sim_cmd += ["--lcm", lcm_url]
