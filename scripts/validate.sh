@@ -1,10 +1,15 @@
 #!/usr/bin/env bash
 # make validate: every bundled formation planned (seed 1), checked by the
-# independent checker, then replayed in lockstep over vcan (tools/vm/hil.sh:
-# the host's vcan, or the VM); the sim's report must show every piece within
-# 2 mm / 2 deg of its goal and zero unplanned contacts. Long: each replay
-# runs the whole assembly through the physics.
-#   FORMATIONS="1 3"   a subset (default: all five)
+# independent checker, then replayed over vcan (tools/vm/hil.sh: the host's
+# vcan, or the VM) in lockstep and in real time; the sim's report must show
+# every piece within 2 mm / 2 deg of its goal and zero unplanned contacts.
+# In the VM, real time runs on the guest's instruction-counted clock
+# (VM_ICOUNT=0: a steady 1 GIPS machine whatever the host's load; lockstep
+# keeps the host's clock, under which TCG runs it faster). Long: each replay
+# runs the whole assembly through the physics (about 35 min for all five in
+# both modes on this 2-core machine).
+#   FORMATIONS="1 3"            a subset (default: all five)
+#   MODES="lockstep"            a subset of "lockstep realtime" (the default)
 set -u
 cd "$(dirname "$0")/.."
 out=build/validate
@@ -21,11 +26,18 @@ for n in ${FORMATIONS:-1 2 3 4 5}; do
     echo "not ok - formation$n: checker: ${r#not ok - }"; fail=1; continue
   fi
   echo "ok - formation$n: independent checker"
-  VM_TIMEOUT=${VM_TIMEOUT:-3600} VM_SMP=${VM_SMP:-1} SCENE="$scene" PLAN="$d/plan.wpf" HIL_OUT="$d/hil" HIL_LCM_LOG=0 \
-    bash tools/vm/hil.sh >"$d/hil.log" 2>&1
-  rc=$?
-  if [ $rc -eq 0 ]; then echo "ok - formation$n: replay over vcan reached DONE"
-  else echo "not ok - formation$n: replay over vcan: exit $rc: $(grep -m1 -E 'FAULT|fault|error' "$d/hil/executive.log" 2>/dev/null)"; fail=1; fi
-  python3 tests/hil/check_report.py "$d/hil/report.json" "formation$n" || fail=1
+  for mode in ${MODES:-lockstep realtime}; do
+    case "$mode" in
+      lockstep) clock= ;;
+      realtime) clock=${VM_ICOUNT-0} ;;
+      *) echo "not ok - MODES: '$mode' is neither lockstep nor realtime"; exit 2 ;;
+    esac
+    VM_ICOUNT=$clock VM_TIMEOUT=${VM_TIMEOUT:-3600} VM_SMP=${VM_SMP:-1} SCENE="$scene" PLAN="$d/plan.wpf" \
+      HIL_OUT="$d/$mode" HIL_MODE=$mode HIL_LCM_LOG=0 bash tools/vm/hil.sh >"$d/$mode.log" 2>&1
+    rc=$?
+    if [ $rc -eq 0 ]; then echo "ok - formation$n: $mode replay over vcan reached DONE"
+    else echo "not ok - formation$n: $mode replay over vcan: exit $rc: $(grep -m1 -E 'FAULT|fault|error' "$d/$mode/executive.log" 2>/dev/null)"; fail=1; fi
+    python3 tests/hil/check_report.py "$d/$mode/report.json" "formation$n $mode" || fail=1
+  done
 done
 exit $fail

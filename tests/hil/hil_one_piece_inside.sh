@@ -1,21 +1,26 @@
 #!/usr/bin/env bash
-# Inside the vcan harness: the one-piece plan in lockstep, then, when the sim's
-# physics runs fast enough here for the wall clock, in real time.
+# Inside the vcan harness: the one-piece plan in lockstep, then in real time
+# (when the sim's physics runs fast enough here for the wall clock).
 # usage: hil_one_piece_inside.sh SCENE PLAN OUT
 set -u
 scene=$1 plan=$2 out=$3
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 bash "$here/hil_run_pair.sh" "$scene" "$plan" "$out/lockstep" lockstep 500
-# Real time needs the physics well above 1x real time on this CPU; under
-# qemu TCG it runs at about 0.1x (measured by the lockstep run's report).
+# Real time needs the physics comfortably above 1x real time on this clock.
+# Under an instruction-counted guest clock (tools/vm/run.sh VM_ICOUNT, a steady
+# 1 GIPS machine) it is, whatever the host's load: real time always runs. On
+# the host's clock under TCG the speed depends on the load (about 0.3-0.7x):
+# real time runs only if the lockstep run's physics was fast enough, else it
+# is reported as a skip.
 # (awk, not python3: each python3 start-up costs ~16 s under TCG, a third of
 # the test's wall time; the host side parses the report with python.)
 rtf=$(sed -n 's/^ *"physics_real_time_factor": *\([0-9.eE+-]*\).*/\1/p' "$out/lockstep/report.json" 2>/dev/null)
 rtf=${rtf:-0}
-echo "physics_real_time_factor=$rtf" >"$out/speed"
-if awk -v r="$rtf" 'BEGIN { exit !(r + 0 >= 3.0) }'; then
+echo "physics_real_time_factor=$rtf guest_clock=${VM_GUEST_CLOCK:-host}" >"$out/speed"
+case "${VM_GUEST_CLOCK:-host}" in icount:*) fast=1 ;; *) fast=0 ;; esac
+if [ "$fast" = 1 ] || awk -v r="$rtf" 'BEGIN { exit !(r + 0 >= 3.0) }'; then
   bash "$here/hil_run_pair.sh" "$scene" "$plan" "$out/realtime" realtime 500
 else
-  mkdir -p "$out/realtime" && echo "skipped: physics at ${rtf}x real time here ($VM_RUN_MODE)" >"$out/realtime/skipped"
+  mkdir -p "$out/realtime" && echo "skipped: physics at ${rtf}x real time here ($VM_RUN_MODE, guest clock ${VM_GUEST_CLOCK:-host})" >"$out/realtime/skipped"
 fi
 exit 0

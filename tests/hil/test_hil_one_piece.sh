@@ -6,8 +6,9 @@
 # Asserts from the sim's report: the piece within 2 mm and 2 deg of its goal,
 # zero unplanned contacts, a normal end (end of plan or SIGINT); from the
 # executive: DONE (exit 0) and line tracking within 1 mm. The same plan in
-# real time must complete too, where the physics is fast enough for the
-# wall clock (not under TCG emulation, which is reported as a skip).
+# real time must complete too, with the same checks: in the VM on its
+# instruction-counted clock, on a host with vcan on the host's clock (a
+# host-clock VM too slow for the wall clock is reported as a skip).
 set -u
 cd "$(dirname "${BASH_SOURCE[0]}")/../.." || exit 1
 build=${BUILD:-build}   # the Makefile exports BUILD (build-san under SAN=1)
@@ -25,7 +26,10 @@ fi
 if "$build/bin/executive" --check "$plan" >"$out/check.log" 2>&1; then ok "one-piece plan passes executive --check"
 else nok "one-piece plan passes executive --check" "$(tail -n 3 "$out/check.log")"; exit 1; fi
 
-VM_SMP=${VM_SMP:-2} tools/vm/run.sh --timeout "${HIL_TIMEOUT:-1200}" --env BUILD="$build" -- bash tests/hil/hil_one_piece_inside.sh \
+# The VM's guest clock counts instructions (VM_ICOUNT=0: a steady 1 GIPS
+# single-core machine), so real time inside it does not depend on the host's
+# load; VM_ICOUNT= (empty) uses the host's clock instead.
+VM_ICOUNT=${VM_ICOUNT-0} VM_SMP=${VM_SMP:-1} tools/vm/run.sh --timeout "${HIL_TIMEOUT:-1200}" --env BUILD="$build" -- bash tests/hil/hil_one_piece_inside.sh \
   "$scene" "$plan" "$out" >"$out/vm.log" 2>&1
 vm_rc=$?
 [ "$vm_rc" -eq 0 ] || { nok "vcan harness ran" "exit $vm_rc; $(tail -n 5 "$out/vm.log")"; exit 1; }
@@ -77,6 +81,7 @@ PY
   fi
 }
 
+echo "# VM: $(cat "$out/speed" 2>/dev/null)"
 check lockstep
 if [ -f "$out/realtime/skipped" ]; then
   echo "# SKIP realtime: $(cat "$out/realtime/skipped")"

@@ -49,6 +49,24 @@ if [ -f build/vm/vmlinux ]; then
   else
     fail "VM timeout" "rc=$rc after ${dt}s, output '$out'"
   fi
+  # The instruction-counted guest clock (VM_ICOUNT): the guest says so, and an
+  # idle guest's clock jumps to its next timer, so 30 s of guest sleep take
+  # far less host time than 30 s (boot ~3 s).
+  t0=$(date +%s)
+  out=$(VM_ICOUNT=0 "$run" --vm --timeout 60 -- bash -c 'echo "clock:$VM_GUEST_CLOCK"; sleep 30' 2>&1); rc=$?
+  dt=$(( $(date +%s) - t0 ))
+  if [ "$rc" -eq 0 ] && [ "$out" = "clock:icount:0" ] && [ "$dt" -lt 20 ]; then
+    pass "VM_ICOUNT=0: guest clock icount:0, 30 s of guest sleep in ${dt} s of host time"
+  else
+    fail "VM_ICOUNT guest clock" "rc=$rc after ${dt}s, output '$out'"
+  fi
+  out=$("$run" --vm -- bash -c 'echo "clock:$VM_GUEST_CLOCK"' 2>&1)
+  [ "$out" = "clock:host" ] && pass "without VM_ICOUNT the guest clock is the host's" || fail "host guest clock" "output '$out'"
+  for bad in "VM_ICOUNT=x" "VM_ICOUNT=0 VM_SMP=2"; do
+    out=$(env $bad "$run" --vm -- true 2>&1); rc=$?
+    if [ "$rc" -eq 125 ] && echo "$out" | grep -q 'VM_ICOUNT'; then pass "$bad: exit 125 naming VM_ICOUNT"
+    else fail "$bad refused" "rc=$rc output '$out'"; fi
+  done
 else
   fail "VM assets" "build/vm/vmlinux missing (make vm-setup)"
 fi

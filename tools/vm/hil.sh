@@ -3,9 +3,8 @@
 # harness (tools/vm/run.sh: the VM, or a private netns where the host kernel
 # has vcan). Entry point of `make hil SCENE=... PLAN=...`.
 #
-# STATUS: the orchestration (VM, bus, logs, exit status) is tested with
-# stand-in commands; the real sim/executive command lines follow issue 3 and
-# are UNTESTED until build/bin/sim and build/bin/executive implement them.
+# Tested: the orchestration with stand-in commands (tests/vm), the real
+# programs by tests/hil and `make validate`.
 #
 # Environment (all optional except SCENE and PLAN):
 #   SCENE, PLAN         scene file and plan file (paths inside the repository)
@@ -19,6 +18,11 @@
 #   HIL_SIM_CMD         replaces the whole sim command (word-split), e.g. for tests
 #   HIL_EXEC_CMD        replaces the whole executive command (word-split)
 #   VM_TIMEOUT, VM_MEM  passed to run.sh (defaults here: 900 s, 1024 MB)
+#   VM_ICOUNT           passed to run.sh; HIL_MODE=realtime makes it 0 unless set
+#                       (the guest's instruction-counted clock: a steady 1 GIPS
+#                       machine whatever the host's load; VM_ICOUNT= for the
+#                       host's clock). Lockstep keeps the host's clock: TCG runs
+#                       faster without instruction counting.
 # Recording (tools/viz, see tools/viz/README.md):
 #   HIL_LCM_LOG=1|0     record every LCM channel with Debian's lcm-logger into
 #                       OUT/lcm.log (default 1); the sim then gets
@@ -57,6 +61,7 @@ if [ "${1:-}" != --inside ]; then
   rm -f "$out/status" "$out/report.json"
   export SCENE PLAN HIL_MODE HIL_OUT="$out" BUILD=${BUILD:-build}
   export VM_TIMEOUT=${VM_TIMEOUT:-900} VM_MEM=${VM_MEM:-1024}
+  if [ "$HIL_MODE" = realtime ] && [ -z "${VM_ICOUNT+x}" ]; then export VM_ICOUNT=0 VM_SMP=1; fi
   VM_PASS_ENV="${VM_PASS_ENV:-} SCENE PLAN BUILD" exec "$here/run.sh" -- bash "$here/hil.sh" --inside
 fi
 

@@ -35,6 +35,15 @@
 # VM_SMP=N gives the guest N virtual CPUs (default 1; TCG runs them on one
 # host thread unless multi-threaded TCG kicks in, and the machine is shared).
 #
+# VM_ICOUNT=SHIFT (0..9) gives the guest an instruction-counted clock (qemu
+# -icount shift=SHIFT,sleep=off): guest time advances 2^SHIFT ns per guest
+# instruction while it runs and jumps to the next timer while it idles. The
+# guest is then a steady single-core machine of 1 GIPS (SHIFT 0) whatever the
+# host's load, and programs paced by CLOCK_MONOTONIC inside it (real-time
+# mode) see a consistent clock; without it the guest clock is the host's and
+# TCG runs the guest at a speed that depends on the load. The command sees
+# VM_GUEST_CLOCK=icount:SHIFT (host: the host's clock). Needs VM_SMP=1.
+#
 # Environment passed into the VM: PATH, LANG, LC_ALL, TERM, USER, every
 # TEST_*, HIL_*, SIM_*, EXEC_* variable, the names listed in VM_PASS_ENV
 # (space-separated), and --env settings. VM_DEBUG=1 shows the whole console
@@ -52,6 +61,7 @@ die() { echo "vm-run: error: $*" >&2; exit "$EXIT_HARNESS"; }
 timeout_s=${VM_TIMEOUT:-300}
 mem_mb=${VM_MEM:-512}
 smp=${VM_SMP:-1}
+icount=${VM_ICOUNT:-}
 mode=${VM_MODE:-auto}
 shares=()
 envs=()
@@ -75,6 +85,9 @@ done
 [[ "$timeout_s" =~ ^[0-9]+$ ]] || die "VM_TIMEOUT=$timeout_s is not a number of seconds"
 [[ "$mem_mb" =~ ^[0-9]+$ ]] || die "VM_MEM=$mem_mb is not a number of megabytes"
 [[ "$smp" =~ ^[1-4]$ ]] || die "VM_SMP=$smp: expected 1..4 virtual CPUs"
+[ -z "$icount" ] || [[ "$icount" =~ ^[0-9]$ ]] || die "VM_ICOUNT=$icount: expected a shift 0..9 (ns per guest instruction = 2^shift)"
+# qemu 7.2 with -icount hangs bringing up a second vCPU (measured).
+[ -z "$icount" ] || [ "$smp" = 1 ] || die "VM_ICOUNT needs VM_SMP=1 (a second vCPU hangs at boot under -icount)"
 
 # ---- mode selection -------------------------------------------------------
 # Can this kernel make a vcan link? Probed in a throw-away network namespace
@@ -166,7 +179,8 @@ done < <(printf '%s\n' "$(cd "$repo" && pwd -P)" "${shares[@]}" | LC_ALL=C sort 
     [ -n "${!n+x}" ] && printf 'export %s=%q\n' "$n" "${!n}"
   done
   for e in "${envs[@]}"; do printf 'export %s=%q\n' "${e%%=*}" "${e#*=}"; done
-  printf 'export VCAN_IFACE=vcan0 VM_RUN_MODE=vm LCM_DEFAULT_URL=%q HOME=/root\n' "$LCM_URL_LOCAL"
+  printf 'export VCAN_IFACE=vcan0 VM_RUN_MODE=vm LCM_DEFAULT_URL=%q HOME=/root VM_GUEST_CLOCK=%q\n' \
+    "$LCM_URL_LOCAL" "$([ -n "$icount" ] && echo "icount:$icount" || echo host)"
   printf 'cd %q || { echo "vm-run: error: cannot cd to %q inside the VM (not on a share?)"; exit 125; }\n' "$PWD" "$PWD"
   printf '%q ' "$@"; echo
 } >"$tmp/cpio/vmrun/cmd.sh"
@@ -180,6 +194,7 @@ qemu=(qemu-system-x86_64 -accel tcg -M pc -m "$mem_mb" -smp "$smp" -nodefaults -
       -display none -serial stdio -no-reboot
       -kernel "$VM_DIR/vmlinux" -initrd "$tmp/initrd.cpio" -append "$append"
       "${qemu_shares[@]}")
+[ -z "$icount" ] || qemu+=(-icount "shift=$icount,sleep=off")
 [ "${VM_DEBUG:-0}" = 1 ] && echo "vm-run: ${qemu[*]}" >&2
 
 # Console: strip CRs, print everything but the status marker, which goes to a
