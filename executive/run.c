@@ -703,6 +703,15 @@ int run_executive(const run_options_t *opt)
              * stopped answering cannot be held through the bus: then only until the
              * commanded hold is at zero velocity. */
             if (g_core.fsm.state == FSM_DONE) break;
+            /* A FAULT / ESTOP before start-up (a signal, an emergency or an I/O
+             * failure while waiting for the nodes): nothing was commanded to
+             * move and there is no measured state to hold (exec_core_tick
+             * sends nothing in INIT), so there is no hold to wait for. */
+            if (!started) {
+                printf("executive: %s before start-up: nothing to hold\n", fsm_state_name(g_core.fsm.state));
+                fflush(stdout);
+                break;
+            }
             terminal_ticks++;
             exec_hold_state_t hold = exec_core_hold_state(&g_core);
             if (hold == EXEC_HOLD_AT_REST || hold == EXEC_HOLD_TIMEOUT ||
