@@ -23,7 +23,7 @@ static void prefault_stack(void)
     for (size_t i = 0; i < sizeof buf; i += 4096) buf[i] = 0;
 }
 
-int rt_setup(rt_mode_t mode, int *active)
+int rt_setup(rt_mode_t mode, int priority, int *active)
 {
     *active = 0;
     if (mode == RT_OFF) return 0;
@@ -37,13 +37,34 @@ int rt_setup(rt_mode_t mode, int *active)
     }
     struct sched_param sp;
     memset(&sp, 0, sizeof sp);
-    sp.sched_priority = RT_FIFO_PRIORITY;
+    sp.sched_priority = priority;
     if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
         fprintf(stderr, "executive: %s: sched_setscheduler(SCHED_FIFO, %d): %s\n",
-                mode == RT_ENFORCE ? "error" : "warning", RT_FIFO_PRIORITY, strerror(errno));
+                mode == RT_ENFORCE ? "error" : "warning", priority, strerror(errno));
         ok = 0;
     }
     *active = ok;
     if (!ok && mode == RT_ENFORCE) return -1;
+    return 0;
+}
+
+int rt_set_priority(rt_mode_t mode, int priority)
+{
+    if (mode == RT_OFF) return 0;
+    int policy = sched_getscheduler(0);
+    if (policy < 0) {
+        fprintf(stderr, "executive: %s: sched_getscheduler: %s\n", mode == RT_ENFORCE ? "error" : "warning",
+                strerror(errno));
+        return mode == RT_ENFORCE ? -1 : 0;
+    }
+    if (policy != SCHED_FIFO) return 0;   /* rt_setup could not get SCHED_FIFO: reported there */
+    struct sched_param sp;
+    memset(&sp, 0, sizeof sp);
+    sp.sched_priority = priority;
+    if (sched_setparam(0, &sp) != 0) {
+        fprintf(stderr, "executive: %s: sched_setparam(SCHED_FIFO %d): %s\n", mode == RT_ENFORCE ? "error" : "warning",
+                priority, strerror(errno));
+        return mode == RT_ENFORCE ? -1 : 0;
+    }
     return 0;
 }

@@ -5,13 +5,27 @@
 typedef enum { RT_OFF = 0, RT_TRY = 1, RT_ENFORCE = 2 } rt_mode_t;
 
 #define RT_FIFO_PRIORITY 80          /* SCHED_FIFO priority of the loop */
+/* SCHED_FIFO priority of the threads libraries start (liblcm's receive
+ * thread): still above best-effort load, so a command is not queued behind
+ * it, but below the loop, so that it never delays a tick. The liblcm thread
+ * wakes for every datagram on the LCM group, the executive's own telemetry
+ * included (over 1000 a second at 1 kHz); at the loop's priority a wake-up
+ * of the loop that found it running had to wait for it to finish. */
+#define RT_HELPER_FIFO_PRIORITY (RT_FIFO_PRIORITY - 1)
 #define RT_STACK_PREFAULT_BYTES (256 * 1024)  /* stack touched after mlockall */
 
 /* Parse "enforce" | "try" | "off". Returns 0 or -1. */
 int rt_parse_mode(const char *s, rt_mode_t *mode);
-/* Apply the mode. RT_TRY reports failures on stderr and returns 0; RT_ENFORCE
+/* Apply the mode to the calling thread: mlockall, then SCHED_FIFO at
+ * `priority` (threads it creates afterwards inherit that policy and
+ * priority). RT_TRY reports failures on stderr and returns 0; RT_ENFORCE
  * returns -1 on any failure. *active is set to 1 when SCHED_FIFO and
  * mlockall both took effect. */
-int rt_setup(rt_mode_t mode, int *active);
+int rt_setup(rt_mode_t mode, int priority, int *active);
+/* Move the calling thread (already SCHED_FIFO by rt_setup) to `priority`;
+ * nothing when the mode is off or rt_setup did not get SCHED_FIFO (reported
+ * there already). Returns 0, or -1 on a failure under RT_ENFORCE (reported;
+ * RT_TRY reports and returns 0). */
+int rt_set_priority(rt_mode_t mode, int priority);
 
 #endif

@@ -441,8 +441,13 @@ int run_executive(const run_options_t *opt)
         hist_init(&g_compute_hist[k], g_compute_bins[k], COMPUTE_HIST_BINS, COMPUTE_HIST_BIN_NS);
     hist_init(&g_work_hist, NULL, 0, 1);
     g_sleeps_interrupted = 0;
+    /* SCHED_FIFO first at the helpers' priority: liblcm starts its receive
+     * thread in lcm_io_open (lcm_subscribe), and that thread inherits the
+     * policy and priority of this one. Then the loop's thread alone goes up
+     * to RT_FIFO_PRIORITY, so that the receive thread, woken by every LCM
+     * datagram, never holds up a tick (rt.h). */
     int rt_active = 0;
-    if (rt_setup(opt->rt_mode, &rt_active) != 0) {
+    if (rt_setup(opt->rt_mode, RT_HELPER_FIFO_PRIORITY, &rt_active) != 0) {
         latency_out_discard(&lat_out);
         return EXEC_EXIT_FAULT;
     }
@@ -456,6 +461,12 @@ int run_executive(const run_options_t *opt)
         return EXEC_EXIT_FAULT;
     }
     if (opt->no_lcm) memset(&g_lcm, 0, sizeof g_lcm);
+    if (rt_set_priority(opt->rt_mode, RT_FIFO_PRIORITY) != 0) {
+        lcm_io_close(&g_lcm);
+        can_io_close(&g_can);
+        latency_out_discard(&lat_out);
+        return EXEC_EXIT_FAULT;
+    }
     recorder_init(&g_recorder);
 
     struct sigaction sa;

@@ -14,3 +14,9 @@ $(BUILD)/tests/executive/%: $(OBJ)/tests/executive/%.c.o $(EXEC_LINK_LIBS)
 
 TESTS     += $(filter-out %/test_lcm_io,$(EXEC_TEST_BINS)) tests/executive/lcm_io.sh
 TEST_DEPS += $(EXEC_TEST_BINS)
+
+# The real executive's threads as the kernel schedules them: the loop at
+# SCHED_FIFO RT_FIFO_PRIORITY, liblcm's receive thread below it (rt.h), all
+# SCHED_OTHER with --realtime-priority off (LCM in a private netns).
+TESTS     += tests/executive/test_rt_threads.py
+TEST_DEPS += $(BIN)/executive
