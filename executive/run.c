@@ -75,6 +75,21 @@ static uint32_t g_compute_bins[TICK_KINDS][COMPUTE_HIST_BINS]; /* compute time p
 static hist_t g_lat_hist;                                     /* over g_lat_bins */
 static hist_t g_compute_hist[TICK_KINDS];                     /* over g_compute_bins[k] */
 static hist_t g_work_hist;                                    /* whole tick's work, wake-up to before the next wait (no bins) */
+
+/* Where the tick's work goes (--latency-out "phase_us"): the parts of the
+ * compute time and the telemetry after it, each timed on every tick. */
+enum { PHASE_CAN_RX = 0, PHASE_LCM_RX, PHASE_CORE, PHASE_CAN_TX, PHASE_TELEMETRY, PHASES };
+static const char *const PHASE_NAMES[PHASES] = {"can_rx", "lcm_rx", "core", "can_tx", "telemetry"};
+static const char *const PHASE_WHAT[PHASES] = {
+    "can_io_poll: the CAN link drained (every queued frame read and decoded, the last read finds it empty)",
+    "lcm_io_poll: the LCM notify pipe polled, queued EXEC_COMMANDs handled",
+    "exec_core_tick: the segment's setpoint, the limit layer (no I/O)",
+    "setpoints (ARM_SP_A/B/C, GRIP_SP) and SYNC written to the CAN link",
+    "EXEC_STATUS (every 10 ms) and UR5E_JOINT_STATE encoded and published on LCM"};
+#define PHASE_HIST_BIN_NS 100LL         /* phase bin width [ns] (0.1 us) */
+#define PHASE_HIST_BINS 5000            /* 0.1 us bins over [0, 500 us); longer ones are counted as overflow */
+static uint32_t g_phase_bins[PHASES][PHASE_HIST_BINS];        /* time per phase [count] */
+static hist_t g_phase_hist[PHASES];                           /* over g_phase_bins[p] */
 static int64_t g_sleeps_interrupted;                          /* real time: sleeps ended by a signal or an error, not in g_lat_hist [count] */
 
 static void hist_init(hist_t *h, uint32_t *bins, int nbins, int64_t bin_ns)
@@ -383,7 +398,17 @@ static int latency_out_write(latency_out_t *lo, const run_options_t *opt, const 
     fprintf(f, "},\n \"tick_work_what\": \"%s to the end of the tick's work (send, heartbeat, recorder, LCM "
                "status and telemetry) [us]\",\n \"tick_work_us\": ", opt->lockstep ? "feedback arrival" : "wake-up");
     hist_write_json(f, &g_work_hist, " ");
-    fprintf(f, "\n}\n");
+    fprintf(f, ",\n \"phase_what\": {");
+    for (int p = 0; p < PHASES; p++) {
+        fprintf(f, "%s\n  \"%s\": ", p ? "," : "", PHASE_NAMES[p]);
+        json_string(f, PHASE_WHAT[p]);
+    }
+    fprintf(f, "},\n \"phase_us\": {");
+    for (int p = 0; p < PHASES; p++) {
+        fprintf(f, "%s\n  \"%s\": ", p ? "," : "", PHASE_NAMES[p]);
+        hist_write_json(f, &g_phase_hist[p], "  ");
+    }
+    fprintf(f, "}\n}\n");
     int bad = ferror(f) != 0;
     if (fclose(f) != 0) bad = 1;
     if (bad) {
@@ -440,6 +465,7 @@ int run_executive(const run_options_t *opt)
     for (int k = 0; k < TICK_KINDS; k++)
         hist_init(&g_compute_hist[k], g_compute_bins[k], COMPUTE_HIST_BINS, COMPUTE_HIST_BIN_NS);
     hist_init(&g_work_hist, NULL, 0, 1);
+    for (int p = 0; p < PHASES; p++) hist_init(&g_phase_hist[p], g_phase_bins[p], PHASE_HIST_BINS, PHASE_HIST_BIN_NS);
     g_sleeps_interrupted = 0;
     /* SCHED_FIFO first at the helpers' priority: liblcm starts its receive
      * thread in lcm_io_open (lcm_subscribe), and that thread inherits the
@@ -591,7 +617,10 @@ int run_executive(const run_options_t *opt)
 
         /* 2. Everything queued on the bus and on LCM. */
         if (can_io_poll(&g_can, 0) < 0) io_failed = 1;
+        const int64_t can_rx_end_ns = can_io_now_ns();
+        hist_add(&g_phase_hist[PHASE_CAN_RX], can_rx_end_ns - now_ns);
         if (lcm_io_poll(&g_lcm) < 0) io_failed = 1;
+        hist_add(&g_phase_hist[PHASE_LCM_RX], can_io_now_ns() - can_rx_end_ns);
         exec_cmd_t cmd = lcm_io_take_command(&g_lcm);
         if (g_signal && !fsm_is_terminal(g_core.fsm.state))
             exec_core_fault(&g_core, EXEC_FAULT_SIGNAL, 0, 0, "stopped by signal %d", (int)g_signal);
@@ -633,7 +662,9 @@ int run_executive(const run_options_t *opt)
         const int tick_kind = tick_kind_of(&g_core);
         g_core.counter = counter;
         fsm_state_t state_before = g_core.fsm.state;
+        const int64_t core_start_ns = can_io_now_ns();
         int have_sp = exec_core_tick(&g_core, &fb, cmd, &sp) == 0;
+        hist_add(&g_phase_hist[PHASE_CORE], can_io_now_ns() - core_start_ns);
         if (cmd != EXEC_CMD_NONE) {
             static const char *const cmd_names[] = {"none", "pause", "resume", "abort", "estop"};
             printf("executive: command %s from '%s' at tick %ld: %s -> %s\n", cmd_names[cmd], g_lcm.pending_sender,
@@ -651,9 +682,12 @@ int run_executive(const run_options_t *opt)
                 can_io_send_nmt(&g_can, UR5E_CAN_NMT_HOLD, UR5E_CAN_NODE_ALL) != 0)
                 io_failed = 1;
         }
+        const int64_t can_tx_start_ns = can_io_now_ns();
         if (have_sp && can_io_send_setpoint(&g_can, &sp, counter) != 0) io_failed = 1;
         if (can_io_send_sync(&g_can, counter) != 0) io_failed = 1;
-        hist_add(&g_compute_hist[tick_kind], can_io_now_ns() - now_ns);
+        const int64_t sent_ns = can_io_now_ns();
+        hist_add(&g_phase_hist[PHASE_CAN_TX], sent_ns - can_tx_start_ns);
+        hist_add(&g_compute_hist[tick_kind], sent_ns - now_ns);
         counter++;
         sent_sync = 1;
 
@@ -682,6 +716,7 @@ int run_executive(const run_options_t *opt)
         memcpy(re.qd_cmd_rad_s, sp.qd_rad_s, sizeof re.qd_cmd_rad_s);
         memcpy(re.q_meas_rad, fb.q_rad, sizeof re.q_meas_rad);
         recorder_push(&g_recorder, &re);
+        const int64_t telemetry_start_ns = can_io_now_ns();
         if (g_core.fsm.state != last_state || g_core.tick % status_every == 0) {
             fill_status(&status, opt, &ts, plan_name, fault_text);
             (void)lcm_io_publish_status(&g_lcm, &status);   /* counted in publish_errors */
@@ -692,6 +727,7 @@ int run_executive(const run_options_t *opt)
             (void)lcm_io_publish_joint_state(&g_lcm, &jstate);
         }
         const int64_t work_end_ns = can_io_now_ns();
+        hist_add(&g_phase_hist[PHASE_TELEMETRY], work_end_ns - telemetry_start_ns);
         hist_add(&g_work_hist, work_end_ns - now_ns);
         if (!opt->lockstep && work_end_ns > deadline_ns + period_ns) {
             ts.missed_deadlines++;

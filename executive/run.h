@@ -34,7 +34,11 @@ typedef struct {
  *     feedback to the last SYNC, same bins;
  *   compute_us.{joint,line,grip,idle}: wake-up (or feedback arrival) to the
  *     end of the send, 0.1 us bins over [0, 2 ms) + overflow;
- *   tick_work_us: to the end of the tick's work (n, min, mean, max only).
+ *   tick_work_us: to the end of the tick's work (n, min, mean, max only);
+ *   phase_us.{can_rx,lcm_rx,core,can_tx,telemetry} (described in
+ *     phase_what): the time of each part of every tick's work, 0.1 us bins
+ *     over [0, 500 us) + overflow (the compute time is can_rx + lcm_rx +
+ *     the node checks + core + can_tx; telemetry follows the send).
  * Each histogram: n, exact min / mean / max, p50 / p99 / p999 (lower edge of
  * the bin, clamped into [min, max]), bin_us, bound_us, overflow, early
  * (negative samples, in bin 0), hist = [[lower edge us, count], ...] of the

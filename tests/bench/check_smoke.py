@@ -133,6 +133,22 @@ def check_latency_json(j, name, rate):
                 c["min"] <= c["p50"] <= c["p99"] <= c["max"]):
             bad.append(k)
     check(not bad, "%s: compute histograms add up and are ordered" % name, str(bad))
+    # Where the work goes: every phase timed on every tick, and (each phase a sub-interval of its tick's
+    # compute or, for telemetry, of the rest of its work) the means add up within the totals.
+    ph = j.get("phase_us") or {}
+    names = ("can_rx", "lcm_rx", "core", "can_tx", "telemetry")
+    if check(set(ph) == set(names) and set(j.get("phase_what") or {}) == set(names),
+             "%s: phase_us has can_rx, lcm_rx, core, can_tx, telemetry, each described" % name, str(list(ph))):
+        bad = [k for k in names if ph[k]["n"] != j["tick_work_us"]["n"] or
+               sum(x for _, x in ph[k]["hist"]) + ph[k]["overflow"] != ph[k]["n"] or
+               not (ph[k]["min"] <= ph[k]["p50"] <= ph[k]["p99"] <= ph[k]["max"])]
+        check(not bad, "%s: one sample per tick in every phase, bins add up, ordered" % name, str(bad))
+        comp_mean = sum(comp[k]["mean"] * comp[k]["n"] for k in ("joint", "line", "grip", "idle") if comp[k]["n"]) / cn
+        in_compute = sum(ph[k]["mean"] for k in ("can_rx", "lcm_rx", "core", "can_tx"))
+        check(in_compute <= comp_mean + 1e-3 and in_compute + ph["telemetry"]["mean"] <= j["tick_work_us"]["mean"] + 1e-3,
+              "%s: phase means within the compute mean (can_rx..can_tx) and the tick's work (+ telemetry)" % name,
+              "%.3f vs %.3f; %.3f vs %.3f" % (in_compute, comp_mean, in_compute + ph["telemetry"]["mean"],
+                                              j["tick_work_us"]["mean"]))
     # The one-piece plan starts with a joint segment (a short replay may stop before its first line).
     check(comp["joint"]["n"] > 0 and comp["idle"]["n"] > 0,
           "%s: joint-segment and idle ticks (start-up, hold) measured apart" % name,
