@@ -2,10 +2,13 @@
 #include "rt.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <sched.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/mman.h>
+#include <unistd.h>
 
 int rt_parse_mode(const char *s, rt_mode_t *mode)
 {
@@ -67,4 +70,40 @@ int rt_set_priority(rt_mode_t mode, int priority)
         return mode == RT_ENFORCE ? -1 : 0;
     }
     return 0;
+}
+
+int rt_hold_cpu_latency(rt_mode_t mode, int *fd)
+{
+    *fd = -1;
+    if (mode == RT_OFF) return 0;
+    const char *level = mode == RT_ENFORCE ? "error" : "warning";
+    int f = open(RT_CPU_DMA_LATENCY_PATH, O_WRONLY | O_CLOEXEC);
+    if (f < 0) {
+        fprintf(stderr, "executive: %s: open %s: %s (idle CPUs may sleep deeply: later wake-ups)\n", level,
+                RT_CPU_DMA_LATENCY_PATH, strerror(errno));
+        return mode == RT_ENFORCE ? -1 : 0;
+    }
+    /* The kernel takes a binary 32-bit value (microseconds). */
+    const int32_t latency_us = RT_CPU_DMA_LATENCY_US;
+    ssize_t n = write(f, &latency_us, sizeof latency_us);
+    if (n != (ssize_t)sizeof latency_us) {
+        if (n < 0)
+            fprintf(stderr, "executive: %s: write %s: %s\n", level, RT_CPU_DMA_LATENCY_PATH, strerror(errno));
+        else
+            fprintf(stderr, "executive: %s: write %s: %zd of %zu bytes\n", level, RT_CPU_DMA_LATENCY_PATH, n,
+                    sizeof latency_us);
+        if (close(f) != 0)
+            fprintf(stderr, "executive: warning: close %s: %s\n", RT_CPU_DMA_LATENCY_PATH, strerror(errno));
+        return mode == RT_ENFORCE ? -1 : 0;
+    }
+    *fd = f;
+    return 0;
+}
+
+void rt_release_cpu_latency(int *fd)
+{
+    if (*fd < 0) return;
+    if (close(*fd) != 0)
+        fprintf(stderr, "executive: warning: close %s: %s\n", RT_CPU_DMA_LATENCY_PATH, strerror(errno));
+    *fd = -1;
 }

@@ -29,6 +29,7 @@ static exec_core_t g_core;
 static can_io_t g_can;
 static lcm_io_t g_lcm;
 static recorder_t g_recorder;
+static int g_cpu_latency_fd = -1;   /* the PM QoS request while the loop runs (rt.h), -1 when not held */
 
 static volatile sig_atomic_t g_signal = 0;   /* the signal that asked us to stop, 0 = none */
 
@@ -358,7 +359,7 @@ static void json_string(FILE *f, const char *s)
 /* Writes the --latency-out file (see run.h) and renames it over PATH.
  * Returns 0, or -1 with the reason on stderr (the temp file removed). */
 static int latency_out_write(latency_out_t *lo, const run_options_t *opt, const timing_stats_t *ts, int rt_active,
-                             int64_t period_ns)
+                             int cpu_latency_held, int64_t period_ns)
 {
     if (!lo->f) return 0;
     FILE *f = lo->f;
@@ -370,8 +371,10 @@ static int latency_out_write(latency_out_t *lo, const run_options_t *opt, const 
     fprintf(f, ",\n");
     fprintf(f, " \"mode\": \"%s\",\n \"rate_hz\": %.17g,\n \"period_us\": %.3f,\n", opt->lockstep ? "lockstep" : "realtime",
             opt->rate_hz, (double)period_ns / 1000.0);
-    fprintf(f, " \"rt_active\": %d,\n \"fifo_priority\": %d,\n \"final_state\": \"%s\",\n \"fault_code\": %d,\n", rt_active,
-            rt_active ? RT_FIFO_PRIORITY : 0, fsm_state_name(g_core.fsm.state), g_core.fault_code);
+    fprintf(f, " \"rt_active\": %d,\n \"fifo_priority\": %d,\n", rt_active, rt_active ? RT_FIFO_PRIORITY : 0);
+    if (cpu_latency_held) fprintf(f, " \"cpu_dma_latency_held_us\": %d,\n", RT_CPU_DMA_LATENCY_US);
+    else fprintf(f, " \"cpu_dma_latency_held_us\": null,\n");
+    fprintf(f, " \"final_state\": \"%s\",\n \"fault_code\": %d,\n", fsm_state_name(g_core.fsm.state), g_core.fault_code);
     fprintf(f, " \"ticks\": %ld,\n \"wakeups\": %lld,\n \"sleeps_interrupted\": %lld,\n \"missed_deadlines\": %lld,\n",
             g_core.tick, opt->lockstep ? 0LL : (long long)(g_lat_hist.n + g_sleeps_interrupted),
             (long long)g_sleeps_interrupted, (long long)ts->missed_deadlines);
@@ -477,12 +480,18 @@ int run_executive(const run_options_t *opt)
         latency_out_discard(&lat_out);
         return EXEC_EXIT_FAULT;
     }
+    if (rt_hold_cpu_latency(opt->rt_mode, &g_cpu_latency_fd) != 0) {
+        latency_out_discard(&lat_out);
+        return EXEC_EXIT_FAULT;
+    }
     if (can_io_open(&g_can, opt->can_ifname) != 0) {
+        rt_release_cpu_latency(&g_cpu_latency_fd);
         latency_out_discard(&lat_out);
         return EXEC_EXIT_FAULT;
     }
     if (!opt->no_lcm && lcm_io_open(&g_lcm, opt->lcm_url) != 0) {
         can_io_close(&g_can);
+        rt_release_cpu_latency(&g_cpu_latency_fd);
         latency_out_discard(&lat_out);
         return EXEC_EXIT_FAULT;
     }
@@ -490,6 +499,7 @@ int run_executive(const run_options_t *opt)
     if (rt_set_priority(opt->rt_mode, RT_FIFO_PRIORITY) != 0) {
         lcm_io_close(&g_lcm);
         can_io_close(&g_can);
+        rt_release_cpu_latency(&g_cpu_latency_fd);
         latency_out_discard(&lat_out);
         return EXEC_EXIT_FAULT;
     }
@@ -510,12 +520,14 @@ int run_executive(const run_options_t *opt)
         fprintf(stderr, "executive: sigaction: %s\n", strerror(errno));
         lcm_io_close(&g_lcm);
         can_io_close(&g_can);
+        rt_release_cpu_latency(&g_cpu_latency_fd);
         latency_out_discard(&lat_out);
         return EXEC_EXIT_FAULT;
     }
-    printf("executive: %s on %s at %.0f Hz, speed scale %g, real-time priority %s\n",
+    printf("executive: %s on %s at %.0f Hz, speed scale %g, real-time priority %s, %s %d us %s\n",
            opt->lockstep ? "lockstep" : "real time", opt->can_ifname, opt->rate_hz, opt->speed_scale,
-           rt_active ? "active" : "off");
+           rt_active ? "active" : "off", RT_CPU_DMA_LATENCY_PATH, RT_CPU_DMA_LATENCY_US,
+           g_cpu_latency_fd >= 0 ? "held" : "not held");
     fflush(stdout);
 
     char plan_name[64], fault_text[320];
@@ -789,7 +801,9 @@ int run_executive(const run_options_t *opt)
     fflush(stdout);
     lcm_io_close(&g_lcm);
     can_io_close(&g_can);
-    const int lat_rc = latency_out_write(&lat_out, opt, &ts, rt_active, period_ns);
+    const int cpu_latency_held = g_cpu_latency_fd >= 0;
+    rt_release_cpu_latency(&g_cpu_latency_fd);
+    const int lat_rc = latency_out_write(&lat_out, opt, &ts, rt_active, cpu_latency_held, period_ns);
     switch (g_core.fsm.state) {
     case FSM_DONE: return g_core.fault_code == EXEC_FAULT_NONE && lat_rc == 0 ? EXEC_EXIT_DONE : EXEC_EXIT_FAULT;
     case FSM_ESTOP: return EXEC_EXIT_ESTOP;

@@ -23,7 +23,9 @@ typedef struct {
 
 /* --latency-out FILE: written at exit (also after a FAULT or ESTOP; not when
  * set-up failed before the loop), as FILE.tmp then renamed. A JSON object:
- *   mode "realtime" | "lockstep", rate_hz, period_us, rt_active, final_state,
+ *   mode "realtime" | "lockstep", rate_hz, period_us, rt_active,
+ *   fifo_priority, cpu_dma_latency_held_us (the PM QoS request held while
+ *   the loop ran, rt.h; null when not held), final_state,
  *   ticks, wakeups (real time: loop iterations), sleeps_interrupted (sleeps a
  *   signal ended early: not in the histogram), missed_deadlines (ticks whose
  *   work ended after the next deadline, the summary line's count);

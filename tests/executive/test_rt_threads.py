@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
-"""TAP: the scheduling of the real executive's threads (executive/rt.h).
+"""TAP: the scheduling of the real executive's threads and its PM QoS request (executive/rt.h).
 
 With --realtime-priority enforce the loop's thread runs at SCHED_FIFO
 RT_FIFO_PRIORITY and liblcm's receive thread (started by lcm_subscribe, woken
 by every datagram on the LCM group, the executive's own telemetry included)
 at SCHED_FIFO below it, so that it can never hold up a tick; with
---realtime-priority off every thread stays SCHED_OTHER. Read from
+--realtime-priority off every thread stays SCHED_OTHER. With enforce it also
+holds /dev/cpu_dma_latency open with 0 us while it runs; with off it does
+not. Read from
 /proc/PID/task/TID/stat of a running executive (the kernel's view, not the
 program's), during its start-up wait: a socketpair stands for the bus (drained
 here, no sim), LCM runs in a private network namespace (loopback multicast,
@@ -14,6 +16,7 @@ import os
 import re
 import signal
 import socket
+import struct
 import subprocess
 import sys
 import tempfile
@@ -24,6 +27,7 @@ REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
 PLAN = os.path.join(REPO, "tests", "wpf", "good", "one_piece.wpf")
 SCHED_OTHER, SCHED_FIFO = 0, 1   # the kernel's policy numbers (sched.h)
+QOS = "/dev/cpu_dma_latency"     # the PM QoS request the loop holds (executive/rt.h)
 
 failures = 0
 
@@ -58,6 +62,23 @@ def thread_sched(pid):
         fields = s[s.rindex(")") + 2:].split()   # fields from 3 on (state) after "pid (comm)"
         out[int(tid)] = (int(fields[41 - 3]), int(fields[40 - 3]))
     return out
+
+
+def held_files(pid):
+    """The paths the process has open (/proc/PID/fd links)."""
+    out = []
+    for fd in os.listdir("/proc/%d/fd" % pid):
+        try:
+            out.append(os.readlink("/proc/%d/fd/%s" % (pid, fd)))
+        except OSError:
+            continue
+    return out
+
+
+def pm_qos_now():
+    """The kernel's current cpu_dma_latency target [us] (a read of the device gives the aggregate)."""
+    with open(QOS, "rb") as f:
+        return struct.unpack("i", f.read(4))[0]
 
 
 def drain(sock, stop):
@@ -131,6 +152,8 @@ def main():
         p, log, s_here, stop, th = start("enforce", d)
         started = wait_loop_started(p, log)
         sched = thread_sched(p.pid) if p.poll() is None else {}
+        files = held_files(p.pid) if p.poll() is None else []
+        qos_running = pm_qos_now() if os.path.exists(QOS) and p.poll() is None else None
         rc, text = stop_it(p, log, s_here, stop, th)
         if not started and "sched_setscheduler" in text and "Operation not permitted" in text:
             print("ok - rt threads: loop FIFO %d, receive thread below it # SKIP SCHED_FIFO not permitted here"
@@ -146,6 +169,9 @@ def main():
         bad = {t: s for t, s in others.items() if s[0] != SCHED_FIFO or not 1 <= s[1] < loop_prio}
         check(others and not bad, "enforce: every other thread (liblcm's receive thread) is SCHED_FIFO below the "
               "loop, at 1..%d" % (loop_prio - 1), "%s (loop %d)" % (others, loop_prio))
+        check(QOS in files and qos_running == 0 and "%s 0 us held" % QOS in text,
+              "enforce: it holds the PM QoS request %s = 0 us while it runs (the kernel's target reads 0)" % QOS,
+              "open: %s; target %s; %s" % (QOS in files, qos_running, text[-200:]))
         check(rc == 1 and "stopped by signal 2" in text and "before start-up: nothing to hold" in text,
               "enforce: SIGINT while waiting for the nodes ends it at once (FAULT, nothing to hold, exit 1)",
               "exit %s: %s" % (rc, text[-300:]))
@@ -153,7 +179,10 @@ def main():
         p, log, s_here, stop, th = start("off", d)
         started = wait_loop_started(p, log)
         sched = thread_sched(p.pid) if p.poll() is None else {}
+        files = held_files(p.pid) if p.poll() is None else None
         rc, text = stop_it(p, log, s_here, stop, th)
+        check(files is not None and QOS not in files and "%s 0 us not held" % QOS in text,
+              "off: no PM QoS request", "%s; %s" % (files, text[-200:]))
         check(started and len(sched) >= 2 and all(s == (SCHED_OTHER, 0) for s in sched.values()),
               "off: every thread stays SCHED_OTHER", "%s: %s" % (sched, text[-300:]))
         check(rc == 1 and "before start-up: nothing to hold" in text, "off: SIGINT while waiting ends it at once",
