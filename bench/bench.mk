@@ -13,6 +13,7 @@
 #   $(BENCH_BIN)/exec_bench          executive tick code without I/O: per-tick compute, callgrind counts
 #   $(BENCH_BIN)/alloc_count.so      LD_PRELOAD heap-call counter for the real executive's loop
 #   $(BENCH_BIN)/alloc_probe         its positive control (heap calls inside a clock_nanosleep loop)
+#   $(BENCH_BIN)/link_cost           the kernel's cost of the loop's CAN link (socketpair): per frame, waking the peer, batched syscalls
 #   $(BENCH_BIN)/sim_bench           sim World real-time factor, idle and holding a piece
 #   $(BENCH_BIN)/ompl_status_names   OMPL's status enum for the benchmark log
 
@@ -37,6 +38,11 @@ $(BENCH_BIN)/alloc_probe: $(call objs,bench/alloc_probe.c)
 	@mkdir -p $(dir $@)
 	$(CC) -o $@ $^ -pthread
 
+BENCH_LINK_SRCS := bench/link_cost.c
+$(BENCH_BIN)/link_cost: $(call objs,$(BENCH_LINK_SRCS)) $(LIB_CANPROTO)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDSAN) -o $@ $^
+
 BENCH_SIM_SRCS := bench/sim_bench.cpp
 $(call objs,$(BENCH_SIM_SRCS)): EXTRA_CXXFLAGS := $(SIM_CXXFLAGS)
 $(call objs,$(BENCH_SIM_SRCS)): EXTRA_CPPFLAGS := -I.
@@ -51,7 +57,7 @@ $(BENCH_BIN)/ompl_status_names: $(call objs,$(BENCH_OMPL_SRCS))
 	$(CXX) $(LDSAN) -o $@ $^ $(call pc_libs,ompl)
 
 BENCH_TOOLS := $(BENCH_BIN)/exec_bench $(BENCH_BIN)/sim_bench $(BENCH_BIN)/ompl_status_names \
-               $(BENCH_BIN)/alloc_count.so $(BENCH_BIN)/alloc_probe
+               $(BENCH_BIN)/alloc_count.so $(BENCH_BIN)/alloc_probe $(BENCH_BIN)/link_cost
 BENCH_PROGS := $(filter $(BIN)/planner $(BIN)/executive $(BIN)/sim,$(BINS))
 
 .PHONY: bench bench-tools

@@ -21,6 +21,7 @@ import os
 import re
 import shlex
 import shutil
+import signal
 import socket
 import sqlite3
 import statistics
@@ -99,6 +100,76 @@ def run(cmd, timeout=None, env=None, cwd=REPO):
             "cpu_s": (ru.ru_utime + ru.ru_stime) if ru else None,
             "maxrss_mb": (ru.ru_maxrss / 1024.0) if ru else None,
             "load_before": lb, "load_after": loadavg()}
+
+
+def run_with_beside(cmd, beside, stop_when, delay_s, timeout=None, env=None, cwd=REPO):
+    """Runs cmd as run() does and, delay_s after its start, beside (a program
+    that runs until SIGINT, e.g. cyclictest without -l); beside is sent
+    SIGINT as soon as stop_when() is true or cmd has ended. Returns (res of
+    cmd as run() gives it, dict(rc, out, err, wall_s, load_before) of beside,
+    or None when it never started)."""
+    lb = loadavg()
+    t0 = time.monotonic()
+    bres = None
+    with tempfile.TemporaryFile() as fo, tempfile.TemporaryFile() as fe, \
+            tempfile.TemporaryFile() as bo, tempfile.TemporaryFile() as be:
+        try:
+            p = subprocess.Popen(cmd, stdout=fo, stderr=fe, env=env, cwd=cwd, start_new_session=True)
+        except OSError as e:
+            return ({"rc": 126, "out": "", "err": "bench: cannot run %s: %s" % (cmd[0], e), "wall_s": 0.0,
+                     "cpu_s": None, "maxrss_mb": None, "load_before": lb, "load_after": loadavg()}, None)
+        q, tq, qlb = None, None, None
+        rc, ru = None, None
+        deadline = None if timeout is None else t0 + timeout
+
+        def stop_beside():
+            if q is None or q.poll() is not None:
+                return
+            q.send_signal(signal.SIGINT)
+            try:
+                q.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                q.kill()
+                q.wait()
+        while True:
+            pid, status, ru = os.wait4(p.pid, os.WNOHANG)
+            if pid == p.pid:
+                rc = os.waitstatus_to_exitcode(status)
+                p.returncode = rc
+                break
+            now = time.monotonic()
+            if q is None and now - t0 >= delay_s:
+                qlb = loadavg()
+                tq = now
+                try:
+                    q = subprocess.Popen(beside, stdout=bo, stderr=be, cwd=cwd, start_new_session=True)
+                except OSError as e:
+                    bres = {"rc": 126, "out": "", "err": "bench: cannot run %s: %s" % (beside[0], e), "wall_s": 0.0,
+                            "load_before": qlb}
+                    q = False
+            elif q and stop_when():
+                stop_beside()
+            if deadline is not None and now > deadline:
+                os.killpg(p.pid, 9)
+                _, status, ru = os.wait4(p.pid, 0)
+                p.returncode = rc = 124
+                break
+            time.sleep(0.01)
+        if q:
+            stop_beside()
+            bo.seek(0)
+            be.seek(0)
+            bres = {"rc": q.returncode, "out": bo.read().decode(errors="replace"),
+                    "err": be.read().decode(errors="replace"), "wall_s": time.monotonic() - tq, "load_before": qlb}
+        wall = time.monotonic() - t0
+        fo.seek(0)
+        fe.seek(0)
+        out = fo.read().decode(errors="replace")
+        err = fe.read().decode(errors="replace")
+    return ({"rc": rc, "out": out, "err": err, "wall_s": wall,
+             "cpu_s": (ru.ru_utime + ru.ru_stime) if ru else None,
+             "maxrss_mb": (ru.ru_maxrss / 1024.0) if ru else None,
+             "load_before": lb, "load_after": loadavg()}, bres)
 
 
 def pct(values, q):
@@ -613,8 +684,28 @@ def lat_stats(hist, mn, mx, n, period_us, missed, overflow=0, bound=None):
 
 
 EXEC_KINDS = ("joint", "line", "grip", "idle")
+EXEC_PHASES = ("can_rx", "lcm_rx", "core", "can_tx", "telemetry")   # executive/run.c phase_us
 EXEC_LAT_BOUND_US = 20000   # executive/run.c LAT_HIST_BINS x 1 us; cyclictest -h the same
 ALLOC_SECTIONS = ("in_ticks", "before_first_sleep", "after_last_sleep", "other_threads_after_first_sleep")
+
+
+def tenths_stats(accs, bound_tenths):
+    """{name: n, mean, min, p50, p99, max [us], overflow} of histograms merged in
+    0.1 us bins (keys in tenths of us, samples >= bound_tenths only counted)."""
+    out = {}
+    for name, acc in accs.items():
+        if not acc["n"]:
+            continue
+        h = acc["hist"]
+
+        def pq(q):
+            v = hist_pct_clamped(h, q, acc["overflow"], bound_tenths, None, None)
+            if v is not None and v >= bound_tenths:
+                return ">= %g" % (bound_tenths / 10.0)   # among the samples beyond the histogram's bound
+            return None if v is None else min(max(v / 10.0, acc["min"]), acc["max"])
+        out[name] = {"n": acc["n"], "mean_us": acc["sum_us"] / acc["n"], "min_us": acc["min"], "p50_us": pq(0.5),
+                     "p99_us": pq(0.99), "max_us": acc["max"], "overflow": acc["overflow"]}
+    return out
 
 
 def built_with_asan(exe):
@@ -639,11 +730,14 @@ def exec_loop_plan(cfg):
     return plan, None
 
 
-def exec_replay(cfg, plan, rate, tag, shim):
+def exec_replay(cfg, plan, rate, tag, shim, beside=None):
     """One real-time replay of plan by the real executive against the real sim
     (tools/dev/replay_local.py --realtime --lcm-netns, socketpair link), with
     --latency-out and, unless shim is None, alloc_count.so preloaded in the
-    executive. Returns (latency JSON or None, alloc JSON or None, info)."""
+    executive; beside (a command, e.g. cyclictest without -l) runs during the
+    replay, from BESIDE_DELAY_S after its start until the executive has
+    written its latency file (SIGINT). Returns (latency JSON or None, alloc
+    JSON or None, info, beside's result or None)."""
     rl = os.path.join(REPO, "tools", "dev", "replay_local.py")
     rout = os.path.join(cfg.work, "exec_loop", tag)
     os.makedirs(rout, exist_ok=True)
@@ -665,7 +759,11 @@ def exec_replay(cfg, plan, rate, tag, shim):
         cmd += ["--stop-after", "%g" % cfg.exec_stop_after]
     env = dict(os.environ)
     env["BUILD"] = cfg.work   # replay_local.py runs $BUILD/bin/{sim,executive}: the snapshot
-    res = run(cmd, env=env, timeout=cfg.exec_replay_cap_s)
+    if beside:
+        res, bres = run_with_beside(cmd, beside, lambda: os.path.exists(lat), BESIDE_DELAY_S, env=env,
+                                    timeout=cfg.exec_replay_cap_s)
+    else:
+        res, bres = run(cmd, env=env, timeout=cfg.exec_replay_cap_s), None
     info = {"rc": res["rc"], "wall_s": res["wall_s"], "load": res["load_before"][0], "out_dir": os.path.relpath(
         rout, REPO), "cmd": " ".join(os.path.relpath(c, REPO) if c.startswith(REPO) else c for c in cmd[1:])}
     elog = os.path.join(rout, "executive.log")
@@ -686,7 +784,24 @@ def exec_replay(cfg, plan, rate, tag, shim):
     if shim and os.path.exists(alloc):
         with open(alloc) as f:
             aj = json.load(f)
-    return lj, aj, info
+    return lj, aj, info, bres
+
+
+# cyclictest beside each replay: on the executive's CPU above its priority (so
+# that it measures the machine while the replay runs, not the executive's
+# tick), its interval a little off the period so that its wake-ups drift
+# across the executive's tick instead of keeping one phase to it.
+BESIDE_FIFO_PRIORITY = 90
+BESIDE_INTERVAL_OFFSET_US = 3
+BESIDE_DELAY_S = 1.0   # after the replay's start (the executive's loop is running by then)
+
+
+def cyclictest_beside_cmd(cyc, period_us, cpu):
+    cmd = [cyc, "-t", "1", "-p", str(BESIDE_FIFO_PRIORITY), "--policy=fifo", "-m", "-q", "-i",
+           str(period_us - BESIDE_INTERVAL_OFFSET_US), "-h", str(EXEC_LAT_BOUND_US)]
+    if cpu is not None:
+        cmd += ["-a", str(cpu)]
+    return cmd
 
 
 def run_cyclictest(cyc, period_us, loops, cpu):
@@ -730,16 +845,37 @@ def bench_exec(cfg):
     for rate in (500, 1000):
         period_us = int(round(1e6 / rate))
         target = int(round(cfg.exec_seconds * rate))
-        ex_hist, cy_hist = {}, {}
+        ex_hist, cy_hist, cyb_hist = {}, {}, {}
         comp = {k: {"hist": {}, "n": 0, "sum_us": 0.0, "min": None, "max": None, "overflow": 0} for k in EXEC_KINDS}
+        phases = {k: {"hist": {}, "n": 0, "sum_us": 0.0, "min": None, "max": None, "overflow": 0}
+                  for k in EXEC_PHASES}
         ex = {"min": None, "max": None, "n": 0, "missed": 0, "overflow": 0, "loads": [], "replays": [],
               "alloc": {k: {"allocs": 0, "frees": 0} for k in ALLOC_SECTIONS}, "alloc_files": 0, "work_max": None,
               "work_sum": 0.0, "work_n": 0}
         cy = {"min": None, "max": None, "n": 0, "expected": 0, "overflows": 0, "loads": [], "cmds": []}
+        cyb = {"min": None, "max": None, "n": 0, "overflows": 0, "loads": [], "cmds": [], "wall_s": []}
         k = 0
         while ex["n"] < target and k < cfg.exec_max_replays:
             k += 1
-            lj, aj, info = exec_replay(cfg, plan, rate, "%d-%d" % (rate, k), shim_use)
+            bcmd = cyclictest_beside_cmd(cyc, period_us, cfg.exec_cpu) if cyc else None
+            lj, aj, info, bres = exec_replay(cfg, plan, rate, "%d-%d" % (rate, k), shim_use, bcmd)
+            if bres is not None:
+                c = parse_cyclictest(bres["out"])
+                cyb["loads"].append(bres["load_before"][0])
+                cyb["cmds"].append(" ".join(bcmd[1:]))
+                cyb["wall_s"].append(bres["wall_s"])
+                # SIGINT ends it: exit 0 after its summary; anything else (or no summary) is an error.
+                if c["total"] is None:
+                    cyb.setdefault("errors", []).append("exit %s, no summary: %s" % (bres["rc"], bres["err"][-300:]))
+                for b, n in c["hist"].items():
+                    cyb_hist[b] = cyb_hist.get(b, 0) + n
+                if c["min"] is not None:
+                    cyb["min"] = c["min"] if cyb["min"] is None else min(cyb["min"], c["min"])
+                    cyb["max"] = c["max"] if cyb["max"] is None else max(cyb["max"], c["max"])
+                cyb["n"] += c["total"] or 0
+                cyb["overflows"] += c["overflows"] or 0
+                info["cyclictest_beside_samples"] = c["total"]
+                info["cyclictest_beside_max_us"] = c["max"]
             ex["loads"].append(info["load"])
             ticks = 0
             if lj:
@@ -769,6 +905,19 @@ def bench_exec(cfg):
                     acc["overflow"] += c["overflow"]
                     acc["min"] = c["min"] if acc["min"] is None else min(acc["min"], c["min"])
                     acc["max"] = c["max"] if acc["max"] is None else max(acc["max"], c["max"])
+                for ph in EXEC_PHASES:
+                    c, acc = (lj.get("phase_us") or {}).get(ph), phases[ph]
+                    if not c or not c["n"]:
+                        continue
+                    for b, cnt in c["hist"]:
+                        key = int(round(b * 10))   # 0.1 us bins, in tenths
+                        acc["hist"][key] = acc["hist"].get(key, 0) + cnt
+                    acc["n"] += c["n"]
+                    acc["sum_us"] += c["mean"] * c["n"]
+                    acc["overflow"] += c["overflow"]
+                    acc["min"] = c["min"] if acc["min"] is None else min(acc["min"], c["min"])
+                    acc["max"] = c["max"] if acc["max"] is None else max(acc["max"], c["max"])
+                info["cpu_dma_latency_held_us"] = lj.get("cpu_dma_latency_held_us")
                 tw = lj["tick_work_us"]
                 if tw["n"]:
                     ex["work_sum"] += tw["mean"] * tw["n"]
@@ -818,19 +967,10 @@ def bench_exec(cfg):
                 r["alloc_error"] = "alloc_count.so wrote %d of %d files" % (ex["alloc_files"], len(ex["replays"]))
         else:
             r["allocations"] = None
-        cs = {}
-        for kind, acc in comp.items():
-            if not acc["n"]:
-                continue
-            h = acc["hist"]
-            def pq(q):
-                v = hist_pct_clamped(h, q, acc["overflow"], 20000, None, None)   # tenths of us, bound 2 ms
-                if v is not None and v >= 20000:
-                    return ">= 2000"   # among the ticks beyond the histogram's bound
-                return None if v is None else min(max(v / 10.0, acc["min"]), acc["max"])
-            cs[kind] = {"n": acc["n"], "mean_us": acc["sum_us"] / acc["n"], "min_us": acc["min"], "p50_us": pq(0.5),
-                        "p99_us": pq(0.99), "max_us": acc["max"], "overflow": acc["overflow"]}
-        r["compute_in_loop"] = cs
+        r["compute_in_loop"] = tenths_stats(comp, 20000)   # bound 2 ms
+        r["phases_in_loop"] = tenths_stats(phases, 5000)   # bound 500 us
+        r["cpu_dma_latency_held"] = bool(ex["replays"]) and all(
+            i.get("cpu_dma_latency_held_us") is not None for i in ex["replays"])
         if cyc:
             # -l LOOPS: cyclictest skips the cycles that a late wake-up overran: loops asked - counted.
             r["cyclictest"] = lat_stats(cy_hist, cy["min"], cy["max"], cy["n"], period_us,
@@ -842,7 +982,34 @@ def bench_exec(cfg):
             e, c = r["executive"], r["cyclictest"]
             r["ratio_p99"] = e["p99"] / c["p99"] if e["p99"] is not None and c["p99"] else None
             r["ratio_max"] = e["max"] / c["max"] if e["max"] is not None and c["max"] else None
+            r["cyclictest_beside"] = lat_stats(cyb_hist, cyb["min"], cyb["max"], cyb["n"], period_us, None,
+                                               cyb["overflows"], EXEC_LAT_BOUND_US)
+            r["load_cyclictest_beside"] = cyb["loads"]
+            r["errors_cyclictest_beside"] = cyb.get("errors", [])
+            r["cmds_cyclictest_beside"] = cyb["cmds"]
+            r["wall_s_cyclictest_beside"] = cyb["wall_s"]
+            r["hist_cyclictest_beside"] = sorted(cyb_hist.items())
+            cb = r["cyclictest_beside"]
+            r["ratio_p99_beside"] = e["p99"] / cb["p99"] if e["p99"] is not None and cb["p99"] else None
+            r["ratio_max_beside"] = e["max"] / cb["max"] if e["max"] is not None and cb["max"] else None
         out["rates"][str(rate)] = r
+
+    # The kernel's cost of the link (bench/link_cost.c): per frame, waking the peer, batched syscalls.
+    lc = os.path.join(cfg.build, "bench", "link_cost")
+    if os.access(lc, os.X_OK):
+        cmd = [lc, "--ticks", str(cfg.link_ticks), "--rate", "1000"]
+        if cfg.exec_cpu is not None:
+            cmd += ["--loop-cpu", str(cfg.exec_cpu), "--peer-cpu", str(cfg.sim_cpu)]
+        res = run(cmd, timeout=600)
+        if res["rc"] == 0:
+            out["link_cost"] = json.loads(res["out"])
+            out["link_cost"]["load"] = res["load_before"][0]
+            out["link_cost"]["cmd"] = " ".join([os.path.relpath(lc, REPO)] + cmd[1:])
+        else:
+            out["link_cost"] = {"error": "exit %s: %s" % (res["rc"], res["err"][-300:])}
+        log("link_cost: %s" % ("ok" if res["rc"] == 0 else out["link_cost"]["error"]))
+    else:
+        out["link_cost"] = {"error": "%s not built" % os.path.relpath(lc, REPO)}
 
     # Per-tick compute outside the loop (no sleeping) and instruction counts under callgrind.
     out["ticks"] = {}
@@ -901,7 +1068,10 @@ def plot_exec(cfg, data):
         for key, label, color, ov in (
                 ("hist_exec", "executive (real: CAN over socketpair, LCM)" if real else
                  "exec_bench (executive tick code)", "tab:blue", r.get("executive", {}).get("overflow") or 0),
-                ("hist_cyclictest", "cyclictest", "tab:gray", (r.get("cyclictest") or {}).get("overflow") or 0)):
+                ("hist_cyclictest", "cyclictest after each replay (FIFO 80)" if real else "cyclictest", "tab:gray",
+                 (r.get("cyclictest") or {}).get("overflow") or 0),
+                ("hist_cyclictest_beside", "cyclictest beside each replay (FIFO %d)" % BESIDE_FIFO_PRIORITY,
+                 "tab:orange", (r.get("cyclictest_beside") or {}).get("overflow") or 0)):
             h = r.get(key)
             if not h:
                 continue
@@ -920,7 +1090,7 @@ def plot_exec(cfg, data):
         if real:
             n = (r.get("executive") or {}).get("samples") or 0
             k = len(r.get("replays", []))
-            title = "%s Hz: %d wake-ups (%.0f s) per program, FIFO 80, %d replay%s + cyclictest" % (
+            title = "%s Hz: %d executive wake-ups (%.0f s), FIFO 80, %d replay%s; cyclictest after / beside" % (
                 rate, n, n / float(rate), k, "" if k == 1 else "s")
         else:
             title = "%s Hz, %g s each, SCHED_FIFO 80, alternating in %d chunks" % (rate, data["seconds"],
@@ -1230,10 +1400,66 @@ def fmt_lat(s, key):
     return fmt(v)
 
 
-def exec_report(E):
+def exec_before_after(E, B):
+    """Section 2's before/after table: B = the first full run that measured the
+    real executive (OUT/data/before/exec_real.json), E = this run."""
+    def row(label, f):
+        out = [label]
+        for D in (B, E):
+            try:
+                v = f(D)
+            except (KeyError, TypeError, ZeroDivisionError):
+                v = None
+            out.append(v if isinstance(v, str) else fmt(v))
+        return out
+    rows = []
+    for rate in sorted(E["rates"], key=int):
+        if rate not in B.get("rates", {}):
+            continue
+        R = lambda D: D["rates"][rate]
+        rows += [
+            row(rate + " Hz executive wake-up median / p99 / p99.9 / max us", lambda D: "%s / %s / %s / %s" % (
+                fmt_lat(R(D)["executive"], "p50"), fmt_lat(R(D)["executive"], "p99"),
+                fmt_lat(R(D)["executive"], "p999"), fmt(R(D)["executive"]["max"]))),
+            row(rate + " Hz cyclictest after each replay, p99 us", lambda D: fmt_lat(R(D)["cyclictest"], "p99")),
+            row(rate + " Hz p99 ratio executive / cyclictest after", lambda D: R(D)["ratio_p99"]),
+            row(rate + " Hz cyclictest beside each replay, p99 us", lambda D: fmt_lat(R(D)["cyclictest_beside"], "p99")
+                if R(D).get("cyclictest_beside") else "not measured"),
+            row(rate + " Hz p99 ratio executive / cyclictest beside", lambda D: R(D)["ratio_p99_beside"]
+                if R(D).get("ratio_p99_beside") is not None else "not measured"),
+            row(rate + " Hz missed deadlines per 1000 wake-ups", lambda D: 1000.0 * R(D)["executive"]["missed"] /
+                R(D)["executive"]["samples"]),
+            row(rate + " Hz compute joint median / p99 us", lambda D: "%s / %s" % (
+                fmt(R(D)["compute_in_loop"]["joint"]["p50_us"]), fmt(R(D)["compute_in_loop"]["joint"]["p99_us"]))),
+            row(rate + " Hz compute line median / p99 us", lambda D: "%s / %s" % (
+                fmt(R(D)["compute_in_loop"]["line"]["p50_us"]), fmt(R(D)["compute_in_loop"]["line"]["p99_us"]))),
+            row(rate + " Hz whole tick mean us", lambda D: R(D)["tick_work"]["mean_us"]),
+            row(rate + " Hz replays", lambda D: ", ".join("%d %s" % (n, st) for st, n in sorted(
+                collections_count(i.get("final_state") or "?" for i in R(D)["replays"]).items()))),
+            row(rate + " Hz load (replays)", lambda D: "%.1f-%.1f" % (min(R(D)["load_exec"]), max(R(D)["load_exec"]))),
+        ]
+    md = [md_table(["figure", "before: %s" % B["machine"]["date"], "after: %s (this run)" % E["machine"]["date"]],
+                   rows),
+          "Before = the first full run of this section on the real executive (bench/data/before/exec_real.json); "
+          "after = this run. Changes in between (executive/): liblcm's receive thread at SCHED_FIFO 79 below the "
+          "loop's 80, the PM QoS request cpu_dma_latency = 0 held while the loop runs, the per-phase timing "
+          "(phase_us); bench: the cyclictest beside each replay. The machine's load differs between the two "
+          "runs (last row); see the text below for what each figure depends on.", ""]
+    return md
+
+
+def collections_count(items):
+    out = {}
+    for x in items:
+        out[x] = out.get(x, 0) + 1
+    return out
+
+
+def exec_report(E, B=None):
     """Section 2 of RESULTS.md and its rows of the targets table. Data of
     before this section measured the real executive (bench/exec_bench's own
-    loop, no "measured" key) give only their tick rows and their old labels."""
+    loop, no "measured" key) give only their tick rows and their old labels.
+    B: the first full run on the real executive, for a before/after table."""
     md, table = [], []
     if E.get("measured") != "executive":
         md += ["Data from bench/exec_bench's bus-less loop (before the real executive was measured).", ""]
@@ -1265,20 +1491,38 @@ def exec_report(E):
                "subscribed; the sim publishes too) inside a private network namespace (`unshare -n`, lo "
                "multicast + route, `udpm://239.255.76.67:7667?ttl=0`). The sim runs at %s; %s; %s. Wake-up "
                "latency = actual minus planned wake-up time of every tick (executive/run.c, 1 us bins to 20 ms, "
-               "exact min/max). After each replay cyclictest (rt-tests) ran on the same CPU with the same "
-               "interval, priority (FIFO 80), mlockall and as many loops as the replay had wake-ups "
-               "(`cyclictest -t 1 -p 80 --policy=fifo -m -q -i PERIOD -l N -h 20000 -a CPU`)." % (
+               "exact min/max). Two baselines, both cyclictest (rt-tests, which holds the PM QoS request "
+               "`/dev/cpu_dma_latency` = 0 while it runs, as the executive now does too%s): **after** each replay "
+               "on the same CPU with the same interval, priority (FIFO 80), mlockall and as many loops as the "
+               "replay had wake-ups (`cyclictest -t 1 -p 80 --policy=fifo -m -q -i PERIOD -l N -h 20000 -a CPU`; "
+               "issue 5's alternating baseline: the sim is not running then), and **beside** each replay, during "
+               "it, on the executive's CPU at FIFO %d, above the executive (`cyclictest -t 1 -p %d --policy=fifo "
+               "-m -q -i PERIOD-%d -h 20000 -a CPU`, from %g s after the replay's start until the executive wrote "
+               "its latency file, then SIGINT; its interval %d us off the period so that its wake-ups drift "
+               "across the executive's tick instead of keeping one phase to it): the machine's limit under the "
+               "replay's own load (the sim on the other CPU, the link, LCM). The beside run costs the executive "
+               "a few us when their wake-ups meet, and it waits for the executive's syscalls (this kernel "
+               "does not preempt a thread in the kernel: PREEMPT_NONE), which biases it a little against "
+               "cyclictest." % (
                    em["date"], E["plan"], E["scene"], "made by `%s`" % E["plan_source"] if E.get(
                        "plan_source", "").startswith("build/") else "given by " + E.get("plan_source", "?"),
                    E.get("plan_check", "").split(": valid: ")[-1],
-                   simprio, pin, stop), ""]
+                   simprio, pin, stop,
+                   "" if all(r.get("cpu_dma_latency_held") for r in E["rates"].values()) else
+                   "; NOT held by the executive in every replay of this run",
+                   BESIDE_FIFO_PRIORITY, BESIDE_FIFO_PRIORITY, BESIDE_INTERVAL_OFFSET_US, BESIDE_DELAY_S,
+                   BESIDE_INTERVAL_OFFSET_US), ""]
+        if B and B.get("measured") == "executive" and B.get("machine", {}).get("date") != em["date"]:
+            md += exec_before_after(E, B)
         rows = []
         for rate in sorted(E["rates"], key=int):
             r = E["rates"][rate]
-            for who, key, lk in (("executive", "executive", "load_exec"), ("cyclictest", "cyclictest",
-                                                                             "load_cyclictest")):
+            for who, key, lk in (("executive", "executive", "load_exec"),
+                                 ("cyclictest after each replay", "cyclictest", "load_cyclictest"),
+                                 ("cyclictest beside each replay (FIFO %d)" % BESIDE_FIFO_PRIORITY,
+                                  "cyclictest_beside", "load_cyclictest_beside")):
                 st = r.get(key)
-                if not st:
+                if not st or not st.get("samples"):
                     continue
                 rows.append([rate + " Hz", who, st["min"], fmt_lat(st, "p50"), fmt_lat(st, "p99"),
                              fmt_lat(st, "p999"), st["max"], st["samples"], st["missed"], st["later_than_period"],
@@ -1286,9 +1530,9 @@ def exec_report(E):
         md.append(md_table(["rate", "program", "min us", "median us", "p99 us", "p99.9 us", "max us", "wake-ups",
                             "missed deadlines", "later than 1 period", "load"], rows))
         md += ["Missed deadlines: the executive counts ticks whose work ended after the next deadline (run.c's "
-               "rule, the schedule then restarts from now); for cyclictest it is the loops it skipped after "
-               "overruns (loops asked - loops measured). Load: 1-minute load average before each replay / each "
-               "cyclictest run (2 cores).", ""]
+               "rule, the schedule then restarts from now); for cyclictest after the replays it is the loops it "
+               "skipped after overruns (loops asked - loops measured; beside the replays it runs until stopped: "
+               "-). Load: 1-minute load average before each replay / each cyclictest run (2 cores).", ""]
         rr = []
         for rate in sorted(E["rates"], key=int):
             r = E["rates"][rate]
@@ -1296,13 +1540,15 @@ def exec_report(E):
             states = {}
             for i in r.get("replays", []):
                 states[i.get("final_state") or "?"] = states.get(i.get("final_state") or "?", 0) + 1
-            rr.append([rate + " Hz", r.get("ratio_p99"), r.get("ratio_max"),
+            rr.append([rate + " Hz", r.get("ratio_p99"), r.get("ratio_max"), r.get("ratio_p99_beside"),
+                       r.get("ratio_max_beside"),
                        "-" if r.get("allocations") is None else "%d (frees %d)" % (r["allocations"], r["frees"]),
                        "%s / %s / %s" % tuple((al.get(k) or {}).get("allocs", "-") for k in (
                            "before_first_sleep", "after_last_sleep", "other_threads_after_first_sleep")),
                        ", ".join("%d %s" % (n, st) for st, n in sorted(states.items())),
                        "yes" if r["rt_active"] else "NO"])
-        md.append(md_table(["rate", "p99 ratio exec/cyclictest", "max ratio", "heap allocations in the loop",
+        md.append(md_table(["rate", "p99 ratio exec/cyclictest after", "max ratio after", "p99 ratio beside",
+                            "max ratio beside", "heap allocations in the loop",
                             "set-up / exit / other threads", "replays", "SCHED_FIFO + mlockall"], rr))
         bad = ["%s Hz replay %d: %s (largest wake-up latency of that replay %s us)" % (
             rate, i + 1, info.get("fault") or ("%s%s" % (info.get("final_state") or "no final state",
@@ -1318,7 +1564,9 @@ def exec_report(E):
                "memalign, valloc, pvalloc and clock_nanosleep; a call by the thread that sleeps, between the "
                "return of one of its sleeps and its next sleep, is in the loop. Calls before the first sleep "
                "(set-up), after the last sleep (the last tick and the exit path) and on threads that never "
-               "sleep are counted apart (the column beside it; the other thread is liblcm's receive thread, which exists only with LCM and, started after `rt_setup()`, runs at SCHED_FIFO 80 on the loop's CPU too). Positive control: tests/bench runs "
+               "sleep are counted apart (the column beside it; the other thread is liblcm's receive thread, which "
+               "exists only with LCM and runs at SCHED_FIFO 79, below the loop, on the loop's CPU too). Positive "
+               "control: tests/bench runs "
                "build/bench/alloc_probe, which allocates inside its own clock_nanosleep loop, and checks the "
                "counts against its parameters.%s" % (" " + E["alloc_note"] if E.get("alloc_note") else ""), ""]
         tr = []
@@ -1351,12 +1599,55 @@ def exec_report(E):
                "segment kind only; total Ir / ticks. Earlier versions of this section measured "
                "exec_bench's bus-less copy of the loop; its figures stay in bench/data/before/exec.json and are "
                "not comparable with the real executive's." % E.get("tick_plan", ""), ""]
+        # Where the compute goes, and what the kernel charges for the link.
+        pr = []
+        for rate in sorted(E["rates"], key=int):
+            for ph in EXEC_PHASES:
+                c = (E["rates"][rate].get("phases_in_loop") or {}).get(ph)
+                if c:
+                    pr.append([rate + " Hz", ph, c["n"], c["mean_us"], c["p50_us"], c["p99_us"], c["max_us"]])
+        if pr:
+            md.append(md_table(["rate", "phase", "ticks", "mean us", "median us", "p99 us", "max us"], pr))
+            md += ["Where each tick's work goes (`--latency-out` phase_us, every tick, 0.1 us bins): *can_rx* the CAN "
+                   "link drained (every queued frame read and decoded, the last read finds it empty), *lcm_rx* the "
+                   "LCM notify pipe polled, *core* exec_core_tick (the setpoint and the limit layer, no I/O), "
+                   "*can_tx* ARM_SP_A/B/C + GRIP_SP + SYNC written, *telemetry* EXEC_STATUS (every 10 ms) and "
+                   "UR5E_JOINT_STATE (every tick) published. The compute time above is can_rx + lcm_rx + the node "
+                   "checks + core + can_tx.", ""]
+        lc = E.get("link_cost") or {}
+        if lc.get("peer_waits_in_ppoll"):
+            lr = []
+            for peer, pname in (("peer_waits_in_ppoll", "waits in ppoll (as the sim)"),
+                                ("peer_never_waits", "never waits on the socket")):
+                for way, wname in (("per_frame_syscalls", "one syscall per frame (as the executive)"),
+                                   ("batched_mmsg", "recvmmsg + sendmmsg")):
+                    w = lc[peer][way]
+                    lr.append([pname, wname, w["ticks"], w["frames_received_per_tick"], w["receive_us"]["p50"],
+                               w["receive_us"]["p99"], w["send_5_frames_us"]["p50"], w["send_5_frames_us"]["p99"]])
+            md.append(md_table(["peer", "syscalls", "ticks", "frames in / tick", "receive median us", "receive p99 us",
+                                "send 5 frames median us", "send p99 us"], lr))
+            md += ["The link's cost in the kernel, `%s` (bench/link_cost.c, load %s, SCHED_FIFO %s): a 1 kHz loop "
+                   "like the executive's over the same kind of socketpair drains the feedback and writes 5 frames "
+                   "per tick; the peer on the other CPU answers every SYNC with 4 frames, either waiting for them "
+                   "in ppoll (as the sim does: the first frame of each send wakes it on the other CPU) or never "
+                   "waiting on the socket (it drains every 200 us: the sends wake nobody); the two ways of moving "
+                   "frames alternate every 100 ticks. A bare syscall (getppid) costs %s us and a clock read %s us "
+                   "here, so batching the ~12 syscalls of a tick could save about 1 us; what the send costs is "
+                   "the wake-up of the peer." % (lc.get("cmd"), lc.get("load"), "yes" if lc.get("sched_fifo") else
+                                                  "no", fmt(lc.get("syscall_getppid_us")),
+                                                  fmt(lc.get("clock_gettime_us"))), ""]
+        elif lc.get("error"):
+            md += ["bench/link_cost: %s." % lc["error"], ""]
         md += ["![executive latency](exec_latency.png)", ""]
         r1 = E["rates"].get("1000", {})
         if r1.get("ratio_p99") is not None:
             table.append(("real executive p99 / cyclictest p99 at 1 kHz", "%.2f (%s / %s us)" % (
                 r1["ratio_p99"], fmt_lat(r1["executive"], "p99"), fmt_lat(r1["cyclictest"], "p99")), "<= 1.5",
                 r1["ratio_p99"] <= TARGETS["exec_p99_ratio"]))
+        if r1.get("ratio_p99_beside") is not None:
+            table.append(("real executive p99 / cyclictest p99 beside the replays at 1 kHz", "%.2f (%s / %s us)" % (
+                r1["ratio_p99_beside"], fmt_lat(r1["executive"], "p99"), fmt_lat(r1["cyclictest_beside"], "p99")),
+                "<= 1.5", r1["ratio_p99_beside"] <= TARGETS["exec_p99_ratio"]))
         al = [r.get("allocations") for r in E["rates"].values()]
         if al and all(a is not None for a in al):
             table.append(("heap allocations in the real executive's loop (alloc_count.so)", str(sum(al)), "0",
@@ -1374,6 +1665,11 @@ def exec_report(E):
             table.append(("tick instructions, %s segment" % kind, "%.0f" % t["instructions_per_tick"],
                           "<= 50000", t["instructions_per_tick"] <= TARGETS["tick_instructions"]))
     if E.get("measured") == "executive":
+        core = (E["rates"].get("1000", {}).get("phases_in_loop") or {}).get("core")
+        if core:
+            ok = isinstance(core["p99_us"], (int, float)) and core["p99_us"] <= TARGETS["tick_compute_us"]
+            table.append(("exec_core_tick in the real 1 kHz loop, every kind (median / p99)", "%s / %s us" % (
+                fmt(core["p50_us"]), fmt(core["p99_us"])), "<= 20 us", ok))
         r1 = E["rates"].get("1000", {}).get("compute_in_loop", {})
         for kind in ("joint", "line"):
             c = r1.get(kind)
@@ -1515,7 +1811,7 @@ def report_md(cfg, sections, before_map, before_dates):
     elif E.get("skipped"):
         md += ["Skipped: %s" % E["skipped"], ""]
     else:
-        md_e, rows_e = exec_report(E)
+        md_e, rows_e = exec_report(E, getattr(cfg, "exec_before", None))
         md += md_e
         table += rows_e
     # ---------------- sim
@@ -1693,6 +1989,8 @@ def report_md(cfg, sections, before_map, before_dates):
            "--exec-arg=/tmp/rt/latency.json --exec-env LD_PRELOAD=$PWD/build/bench/alloc_count.so "
            "--exec-env ALLOC_COUNT_OUT=/tmp/rt/alloc.json",
            "cyclictest -t 1 -p 80 --policy=fifo -m -q -i 1000 -l 50000 -h 20000 -a 1",
+           "cyclictest -t 1 -p 90 --policy=fifo -m -q -i 997 -h 20000 -a 1   # beside a replay, stopped by SIGINT",
+           "build/bench/link_cost --ticks 4000 --loop-cpu 1 --peer-cpu 0",
            "valgrind --tool=callgrind --collect-atstart=no build/bench/exec_bench ticks %s --kind line --count 2000"
            % os.path.relpath(cfg.exec_plan, REPO),
            "build/bin/sim scenes/formation5.yaml --no-can --duration 10 --report /tmp/r.json",
@@ -1742,6 +2040,7 @@ def main():
     cfg.sim_seconds = float(env("BENCH_SIM_SECONDS") or (1 if q else 10))
     cfg.tick_count = int(env("BENCH_TICKS") or (2000 if q else 20000))
     cfg.callgrind_ticks = int(env("BENCH_CALLGRIND_TICKS") or (200 if q else 2000))
+    cfg.link_ticks = int(env("BENCH_LINK_TICKS") or (400 if q else 4000))
     cfg.exec_plan = os.path.abspath(env("BENCH_EXEC_PLAN") or os.path.join(REPO, "tests", "wpf", "good",
                                                                               "one_piece.wpf"))
     cfg.vm = (env("BENCH_VM") or "1") != "0"
@@ -1760,7 +2059,15 @@ def main():
     cfg.work = os.path.abspath(env("BENCH_WORK") or os.path.join(cfg.build, "bench", "work"))
     os.makedirs(cfg.work, exist_ok=True)
     snapshot_programs(cfg)
+    # Section 2's before on the real executive: the first full run that measured it (the
+    # section's generic before, data/before/exec.json, is from exec_bench's bus-less loop).
     only = [s.strip() for s in cfg.only.replace(" ", ",").split(",") if s.strip()]
+    cfg.exec_before = load_json(cfg.out, os.path.join("before", "exec_real.json"))
+    if cfg.exec_before is None and not q and not cfg.report_only and "exec" in only:
+        prev = load_json(cfg.out, "exec.json")
+        if prev and prev.get("measured") == "executive" and not prev.get("stop_after_s"):
+            save_json(cfg.out, os.path.join("before", "exec_real.json"), prev)
+            cfg.exec_before = prev
     bad = [s for s in only if s not in ("planner", "exec", "sim", "e2e")]
     if bad:
         print("bench: error: BENCH_ONLY/--only: unknown section(s) %s (planner, exec, sim, e2e)" % bad,
@@ -1791,6 +2098,8 @@ def main():
     before = {}
     for k, n in names.items():
         b = load_json(cfg.out, os.path.join("before", n))
+        if k == "exec" and cfg.exec_before is not None:
+            b = cfg.exec_before   # the real executive's first run, not exec_bench's loop
         if b is None and k in sections and not q and not sections[k].get("skipped"):
             save_json(cfg.out, os.path.join("before", n), sections[k])
             b = sections[k]

@@ -333,7 +333,31 @@ def run_all(build, scratch, out):
                   "%s + %s vs %s" % (cn, c.get("overflow"), c.get("samples")))
             check(c.get("samples") == n_sum, "cyclictest %s Hz: as many loops as the executive's wake-ups" % rate,
                   "%s vs %s" % (c.get("samples"), n_sum))
-    alloc_probe_control(build, scratch)
+            # Beside each replay: started after it, stopped (SIGINT) when the executive wrote its latency file.
+            b = r.get("cyclictest_beside") or {}
+            bn = sum(n for _, n in r.get("hist_cyclictest_beside", []))
+            check(b.get("samples", 0) > 0 and bn + (b.get("overflow") or 0) == b["samples"] and
+                  not r.get("errors_cyclictest_beside") and len(r.get("cmds_cyclictest_beside", [])) ==
+                  len(r["replays"]) and all(" -p %d " % bench.BESIDE_FIFO_PRIORITY in c
+                                            for c in r["cmds_cyclictest_beside"]),
+                  "cyclictest %s Hz beside each replay: its summary read after SIGINT, histogram adds up" % rate,
+                  "%s + %s vs %s; %s" % (bn, b.get("overflow"), b.get("samples"), r.get("errors_cyclictest_beside")))
+            # It ran during the replay only: fewer cycles than the replay's wake-ups (it starts later and its
+            # interval is the period minus a few us, so at most a few more per second).
+            per_us = 1e6 / int(rate)
+            check(0 < b.get("samples", 0) <= n_sum * per_us / (per_us - bench.BESIDE_INTERVAL_OFFSET_US) + 1,
+                  "cyclictest %s Hz beside: no more cycles than fit in the replays" % rate,
+                  "%s vs %s wake-ups" % (b.get("samples"), n_sum))
+    # The link's kernel cost (bench/link_cost): both peers, both ways, every tick answered with 4 frames.
+    lc = E.get("link_cost") or {}
+    ok = "error" not in lc and all(
+        lc.get(peer, {}).get(way, {}).get("ticks", 0) > 0 and
+        abs(lc[peer][way]["frames_received_per_tick"] - 4.0) < 0.1 and
+        lc[peer][way]["receive_us"]["p50"] <= lc[peer][way]["receive_us"]["p99"] and
+        lc[peer][way]["send_5_frames_us"]["p50"] <= lc[peer][way]["send_5_frames_us"]["p99"]
+        for peer in ("peer_waits_in_ppoll", "peer_never_waits") for way in ("per_frame_syscalls", "batched_mmsg"))
+    check(ok, "link_cost: both peers and both ways measured, 4 feedback frames per tick received", str(lc)[:400])
+        alloc_probe_control(build, scratch)
     latency_out_lockstep(build, scratch)
     latency_out_bad_path(build, scratch)
     exe = os.path.join(build, "bench", "exec_bench")
