@@ -8,4 +8,4 @@
 # it asserts no timing.
 TESTS     += tests/bench/test_bench_smoke.sh
 TEST_DEPS += $(BUILD)/bench/exec_bench $(BUILD)/bench/sim_bench $(BUILD)/bench/ompl_status_names \
-             $(BUILD)/bench/alloc_count.so $(BUILD)/bench/alloc_probe $(VIZ_VENV_STAMP)
+             $(BUILD)/bench/alloc_count.so $(BUILD)/bench/alloc_probe $(BUILD)/bench/link_cost $(VIZ_VENV_STAMP)
