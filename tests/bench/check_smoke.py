@@ -357,7 +357,7 @@ def run_all(build, scratch, out):
         lc[peer][way]["send_5_frames_us"]["p50"] <= lc[peer][way]["send_5_frames_us"]["p99"]
         for peer in ("peer_waits_in_ppoll", "peer_never_waits") for way in ("per_frame_syscalls", "batched_mmsg"))
     check(ok, "link_cost: both peers and both ways measured, 4 feedback frames per tick received", str(lc)[:400])
-        alloc_probe_control(build, scratch)
+    alloc_probe_control(build, scratch)
     latency_out_lockstep(build, scratch)
     latency_out_bad_path(build, scratch)
     exe = os.path.join(build, "bench", "exec_bench")
