@@ -1482,7 +1482,8 @@ def exec_report(E, B=None):
                 "whole replays of the plan until at least %g s of ticks per rate (so more than that: the wake-ups "
                 "column)" % E["seconds"])
         md += ["Run %s. **What is measured**: the real executive, `build/bin/executive --realtime-priority try "
-               "--latency-out FILE` (SCHED_FIFO 80 + mlockall, clock_nanosleep TIMER_ABSTIME), replaying `%s` "
+               "--latency-out FILE` (SCHED_FIFO 80 + mlockall + the PM QoS request cpu_dma_latency = 0; liblcm's "
+               "receive thread at FIFO 79; clock_nanosleep TIMER_ABSTIME), replaying `%s` "
                "(scene `%s`; %s; %s) in real time, not lockstep, against the real sim "
                "(`build/bin/sim`, real time, physics at 1 kHz) via `tools/dev/replay_local.py --realtime "
                "--lcm-netns`. Its CAN I/O goes over a SOCK_SEQPACKET socketpair carrying whole CAN frames "
