@@ -1619,22 +1619,30 @@ def exec_report(E, B=None):
         if lc.get("peer_waits_in_ppoll"):
             lr = []
             for peer, pname in (("peer_waits_in_ppoll", "waits in ppoll (as the sim)"),
+                                ("peer_waits_in_ppoll_pm_qos", "waits in ppoll, the loop holds cpu_dma_latency = 0 "
+                                                               "(as the executive)"),
                                 ("peer_never_waits", "never waits on the socket")):
+                if peer not in lc:
+                    continue
                 for way, wname in (("per_frame_syscalls", "one syscall per frame (as the executive)"),
                                    ("batched_mmsg", "recvmmsg + sendmmsg")):
                     w = lc[peer][way]
-                    lr.append([pname, wname, w["ticks"], w["frames_received_per_tick"], w["receive_us"]["p50"],
-                               w["receive_us"]["p99"], w["send_5_frames_us"]["p50"], w["send_5_frames_us"]["p99"]])
-            md.append(md_table(["peer", "syscalls", "ticks", "frames in / tick", "receive median us", "receive p99 us",
-                                "send 5 frames median us", "send p99 us"], lr))
+                    lr.append([pname, lc[peer].get("pm_qos_target_us"), wname, w["ticks"],
+                               w["frames_received_per_tick"], w["receive_us"]["p50"], w["receive_us"]["p99"],
+                               w["send_5_frames_us"]["p50"], w["send_5_frames_us"]["p99"]])
+            md.append(md_table(["peer", "PM QoS target us", "syscalls", "ticks", "frames in / tick",
+                                "receive median us", "receive p99 us", "send 5 frames median us", "send p99 us"], lr))
             md += ["The link's cost in the kernel, `%s` (bench/link_cost.c, load %s, SCHED_FIFO %s): a 1 kHz loop "
                    "like the executive's over the same kind of socketpair drains the feedback and writes 5 frames "
                    "per tick; the peer on the other CPU answers every SYNC with 4 frames, either waiting for them "
-                   "in ppoll (as the sim does: the first frame of each send wakes it on the other CPU) or never "
-                   "waiting on the socket (it drains every 200 us: the sends wake nobody); the two ways of moving "
-                   "frames alternate every 100 ticks. A bare syscall (getppid) costs %s us and a clock read %s us "
-                   "here, so batching the ~12 syscalls of a tick could save about 1 us; what the send costs is "
-                   "the wake-up of the peer." % (lc.get("cmd"), lc.get("load"), "yes" if lc.get("sched_fifo") else
+                   "in ppoll (as the sim does: the first frame of each send wakes it on the other CPU; once with "
+                   "no PM QoS request of the loop, once with the loop holding cpu_dma_latency = 0 as the executive "
+                   "does: the idle CPU then polls and is cheaper to wake) or never waiting on the socket (it drains "
+                   "every 200 us: the sends wake nobody); the two ways of moving frames alternate every 100 "
+                   "ticks. *PM QoS target*: the kernel's aggregate cpu_dma_latency as each run started (2000000000: "
+                   "no request anywhere). A bare syscall (getppid) costs %s us and a clock read %s us here, so "
+                   "batching the ~12 syscalls of a tick could save about 1 us; what the send costs is the "
+                   "wake-up of the peer on the other CPU." % (lc.get("cmd"), lc.get("load"), "yes" if lc.get("sched_fifo") else
                                                   "no", fmt(lc.get("syscall_getppid_us")),
                                                   fmt(lc.get("clock_gettime_us"))), ""]
         elif lc.get("error"):

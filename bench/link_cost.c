@@ -1,7 +1,7 @@
 /* link_cost: what the kernel charges the executive's loop for its CAN link
  * (bench section 2: where the real loop's compute time goes).
  *
- *   link_cost [--ticks N] [--rate HZ] [--loop-cpu C] [--peer-cpu P]
+ *   link_cost [--ticks N] [--rate HZ] [--loop-cpu C] [--peer-cpu P]   (root: SCHED_FIFO, PM QoS)
  *
  * The link of the real-time replays: a SOCK_SEQPACKET socketpair carrying
  * whole CAN frames (tools/dev/replay_local.py), 1 MB buffers. A "loop"
@@ -11,10 +11,13 @@
  * "peer" process (CPU P, SCHED_FIFO 70 if permitted) answers every SYNC with
  * ARM_FB_POS_A/B/C and GRIP_FB (the per-tick feedback of msgs/CAN_PROTOCOL.md).
  *
- * Two peers, one after the other: one that waits for frames in ppoll (as the
- * sim does: the loop's first write each tick wakes it on the other CPU) and
- * one that never waits on the socket (it sleeps 200 us at a time and drains:
- * the loop's writes wake nobody). Two ways to move the frames, alternating
+ * Three runs, one after the other: a peer that waits for frames in ppoll (as
+ * the sim does: the loop's first write each tick wakes it on the other CPU),
+ * the same while the loop holds the PM QoS request /dev/cpu_dma_latency = 0
+ * (as the executive does: an idle CPU polls instead of sleeping, so waking it
+ * is cheaper), and a peer that never waits on the socket (it sleeps 200 us at
+ * a time and drains: the loop's writes wake nobody). Each run records the
+ * kernel's PM QoS target as it starts (another program may hold a request). Two ways to move the frames, alternating
  * every 100 ticks: one syscall per frame (msgs/can/can_link.c's reader until
  * it finds the queue empty, one write per frame, as the executive does) and
  * batched (one recvmmsg, one sendmmsg). Besides, the cost of a bare syscall
@@ -24,6 +27,7 @@
  * receive (and frames received) and to send 5 frames, median / p90 / p99 [us].
  * Every syscall is checked; a failure is reported with its context, exit 1. */
 #include <errno.h>
+#include <fcntl.h>
 #include <poll.h>
 #include <sched.h>
 #include <signal.h>
@@ -50,6 +54,7 @@
 #define WARMUP_TICKS 50            /* first ticks of each peer not measured */
 #define MAX_TICKS 100000           /* --ticks bound (static storage) */
 #define NOWAIT_PEER_SLEEP_NS 200000L   /* the peer that never waits on the socket sleeps this long [ns] */
+#define PM_QOS_PATH "/dev/cpu_dma_latency"   /* executive/rt.h RT_CPU_DMA_LATENCY_PATH */
 
 enum { WAY_SINGLE = 0, WAY_BATCH = 1, WAYS };
 static const char *const WAY_NAMES[WAYS] = {"per_frame_syscalls", "batched_mmsg"};
@@ -236,9 +241,29 @@ static void print_stats(const char *name, double *v, int n)
            pct(v, n, 0.99));
 }
 
-/* One peer: ticks of the loop, the ways alternating. Prints its JSON member. */
-static void run_peer(int waits, int ticks, int64_t period_ns, int peer_cpu)
+/* The kernel's current PM QoS target [us] (a read gives the aggregate of every request), -1 if unreadable. */
+static long pm_qos_target_us(void)
 {
+    int f = open(PM_QOS_PATH, O_RDONLY | O_CLOEXEC);
+    if (f < 0) return -1;
+    int32_t v = -1;
+    ssize_t n = read(f, &v, sizeof v);
+    if (close(f) != 0) die("close " PM_QOS_PATH);
+    return n == (ssize_t)sizeof v ? (long)v : -1;
+}
+
+/* One run: ticks of the loop, the ways alternating; with hold_qos the loop
+ * holds the PM QoS request (0 us) meanwhile. Prints its JSON member. */
+static void run_peer(const char *name, int waits, int hold_qos, int ticks, int64_t period_ns, int peer_cpu)
+{
+    int qos_fd = -1;
+    if (hold_qos) {
+        qos_fd = open(PM_QOS_PATH, O_WRONLY | O_CLOEXEC);
+        if (qos_fd < 0) die("open " PM_QOS_PATH " (the PM QoS run needs it)");
+        const int32_t zero = 0;
+        if (write(qos_fd, &zero, sizeof zero) != (ssize_t)sizeof zero) die("write " PM_QOS_PATH);
+    }
+    const long qos_target = pm_qos_target_us();
     int sv[2];
     if (socketpair(AF_UNIX, SOCK_SEQPACKET, 0, sv) != 0) die("socketpair(AF_UNIX, SOCK_SEQPACKET)");
     for (int i = 0; i < 2; i++) {
@@ -296,7 +321,8 @@ static void run_peer(int waits, int ticks, int64_t period_ns, int peer_cpu)
         fprintf(stderr, "link_cost: the peer ended with status 0x%x\n", status);
         exit(1);
     }
-    printf("\"%s\": {", waits ? "peer_waits_in_ppoll" : "peer_never_waits");
+    if (qos_fd >= 0 && close(qos_fd) != 0) die("close " PM_QOS_PATH);
+    printf("\"%s\": {\"pm_qos_target_us\": %ld, \"loop_holds_pm_qos\": %d, ", name, qos_target, hold_qos);
     for (int w = 0; w < WAYS; w++) {
         printf("%s\"%s\": {\"ticks\": %d, \"frames_received_per_tick\": %.3f, ", w ? ", " : "", WAY_NAMES[w], g_n[w],
                g_n[w] ? (double)g_rx_frames[w] / g_n[w] : 0.0);
@@ -359,9 +385,11 @@ int main(int argc, char **argv)
     printf("{\"rate_hz\": %g, \"ticks_per_peer\": %d, \"loop_cpu\": %d, \"peer_cpu\": %d, \"sched_fifo\": %d, "
            "\"syscall_getppid_us\": %.4f, \"clock_gettime_us\": %.4f, \"sink\": %lld, ",
            rate_hz, ticks, loop_cpu, peer_cpu, fifo, syscall_us, clock_us, (long long)(sink & 1));
-    run_peer(1, ticks, period_ns, peer_cpu);
+    run_peer("peer_waits_in_ppoll", 1, 0, ticks, period_ns, peer_cpu);
     printf(", ");
-    run_peer(0, ticks, period_ns, peer_cpu);
+    run_peer("peer_waits_in_ppoll_pm_qos", 1, 1, ticks, period_ns, peer_cpu);
+    printf(", ");
+    run_peer("peer_never_waits", 0, 0, ticks, period_ns, peer_cpu);
     printf("}\n");
     if (fflush(stdout) != 0 || ferror(stdout)) die("write stdout");
     return 0;

@@ -355,8 +355,12 @@ def run_all(build, scratch, out):
         abs(lc[peer][way]["frames_received_per_tick"] - 4.0) < 0.1 and
         lc[peer][way]["receive_us"]["p50"] <= lc[peer][way]["receive_us"]["p99"] and
         lc[peer][way]["send_5_frames_us"]["p50"] <= lc[peer][way]["send_5_frames_us"]["p99"]
-        for peer in ("peer_waits_in_ppoll", "peer_never_waits") for way in ("per_frame_syscalls", "batched_mmsg"))
-    check(ok, "link_cost: both peers and both ways measured, 4 feedback frames per tick received", str(lc)[:400])
+        for peer in ("peer_waits_in_ppoll", "peer_waits_in_ppoll_pm_qos", "peer_never_waits")
+        for way in ("per_frame_syscalls", "batched_mmsg"))
+    check(ok, "link_cost: the three runs and both ways measured, 4 feedback frames per tick received", str(lc)[:400])
+    check(lc.get("peer_waits_in_ppoll_pm_qos", {}).get("pm_qos_target_us") == 0 and
+          lc["peer_waits_in_ppoll_pm_qos"].get("loop_holds_pm_qos") == 1,
+          "link_cost: the kernel's PM QoS target is 0 while the loop holds its request", str(lc)[:300])
     alloc_probe_control(build, scratch)
     latency_out_lockstep(build, scratch)
     latency_out_bad_path(build, scratch)
