@@ -1090,7 +1090,7 @@ def plot_exec(cfg, data):
         if real:
             n = (r.get("executive") or {}).get("samples") or 0
             k = len(r.get("replays", []))
-            title = "%s Hz: %d executive wake-ups (%.0f s), FIFO 80, %d replay%s; cyclictest after / beside" % (
+            title = "%s Hz: %d executive wake-ups (%.0f s), %d replay%s; cyclictest after / beside" % (
                 rate, n, n / float(rate), k, "" if k == 1 else "s")
         else:
             title = "%s Hz, %g s each, SCHED_FIFO 80, alternating in %d chunks" % (rate, data["seconds"],
@@ -1642,12 +1642,15 @@ def exec_report(E, B=None):
                    "ticks. *PM QoS target*: the kernel's aggregate cpu_dma_latency as each run started (2000000000: "
                    "no request anywhere). A bare syscall (getppid) costs %s us and a clock read %s us here, so "
                    "batching the ~12 syscalls of a tick could save about 1 us; what the send costs is the "
-                   "wake-up of the peer on the other CPU." % (lc.get("cmd"), lc.get("load"), "yes" if lc.get("sched_fifo") else
-                                                  "no", fmt(lc.get("syscall_getppid_us")),
-                                                  fmt(lc.get("clock_gettime_us"))), ""]
+                   "wake-up of the peer on the other CPU.%s" % (
+                       lc.get("cmd"), lc.get("load"), "yes" if lc.get("sched_fifo") else "no",
+                       fmt(lc.get("syscall_getppid_us")), fmt(lc.get("clock_gettime_us")),
+                       " (%s.)" % lc["rerun_note"] if lc.get("rerun_note") else ""), ""]
         elif lc.get("error"):
             md += ["bench/link_cost: %s." % lc["error"], ""]
-        md += ["![executive latency](exec_latency.png)", ""]
+        md += ["![executive latency](exec_latency.png)", "",
+               "What causes what (measured with perf sched/timer traces, per-tick phase timestamps and paired "
+               "replays while the executive was changed; dated, with the load): bench/EXEC_LATENCY.md.", ""]
         r1 = E["rates"].get("1000", {})
         if r1.get("ratio_p99") is not None:
             table.append(("real executive p99 / cyclictest p99 at 1 kHz", "%.2f (%s / %s us)" % (
