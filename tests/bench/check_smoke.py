@@ -18,18 +18,9 @@ sys.dont_write_bytecode = True
 sys.path.insert(0, os.path.join(REPO, "bench"))
 import bench  # noqa: E402
 
-failures = 0
-
-
-def check(cond, name, why=""):
-    global failures
-    if cond:
-        print("ok - " + name)
-    else:
-        failures += 1
-        print("not ok - %s%s" % (name, ": " + why if why else ""))
-    sys.stdout.flush()
-    return cond
+sys.path.insert(0, os.path.join(REPO, "tests"))
+import taplib  # noqa: E402
+from taplib import check  # noqa: E402
 
 
 def main():
@@ -42,11 +33,11 @@ def main():
     try:
         run_all(build, scratch, out)
     finally:
-        if failures == 0:
+        if taplib.failures == 0:
             shutil.rmtree(scratch, ignore_errors=True)
         else:
             print("# scratch kept: %s" % scratch)
-    return 1 if failures else 0
+    return 1 if taplib.failures else 0
 
 
 def built_with_asan(exe):

@@ -29,18 +29,9 @@ PLAN = os.path.join(REPO, "tests", "wpf", "good", "one_piece.wpf")
 SCHED_OTHER, SCHED_FIFO = 0, 1   # the kernel's policy numbers (sched.h)
 QOS = "/dev/cpu_dma_latency"     # the PM QoS request the loop holds (executive/rt.h)
 
-failures = 0
-
-
-def check(cond, name, why=""):
-    global failures
-    if cond:
-        print("ok - " + name)
-    else:
-        failures += 1
-        print("not ok - %s%s" % (name, ": " + why if why else ""))
-    sys.stdout.flush()
-    return cond
+sys.path.insert(0, os.path.join(REPO, "tests"))
+import taplib  # noqa: E402
+from taplib import check  # noqa: E402
 
 
 def rt_fifo_priority():
@@ -187,7 +178,7 @@ def main():
               "off: every thread stays SCHED_OTHER", "%s: %s" % (sched, text[-300:]))
         check(rc == 1 and "before start-up: nothing to hold" in text, "off: SIGINT while waiting ends it at once",
               "exit %s: %s" % (rc, text[-300:]))
-    return 1 if failures else 0
+    return 1 if taplib.failures else 0
 
 
 if __name__ == "__main__":

@@ -30,16 +30,9 @@ import vizlib as V  # noqa: E402
 import lcm  # noqa: E402
 import ur5e_msgs  # noqa: E402
 
-failures = 0
-
-
-def check(cond, name, why=""):
-    global failures
-    if cond:
-        print(f"ok - {name}")
-    else:
-        failures += 1
-        print(f"not ok - {name}: {why}")
+sys.path.insert(0, os.path.join(here, ".."))
+import taplib  # noqa: E402
+from taplib import check  # noqa: E402
 
 
 # The programs whose channels the live replay must show (the Publisher
@@ -330,7 +323,7 @@ def main():
         check((w, h) == (1920, 1200), "screenshot is the whole 1920x1200 screen", f"{w}x{h}")
         check(colours >= 20 and std > 10.0, "screenshot is not blank", f"{colours} colours, grey std {std:.1f}")
     print(f"# {len(chans)} channels; screenshot {png}")
-    return 1 if failures else 0
+    return 1 if taplib.failures else 0
 
 
 if __name__ == "__main__":

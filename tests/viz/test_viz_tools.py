@@ -28,17 +28,9 @@ PY = sys.executable
 TOOLS = os.path.join(repo, "tools", "viz")
 SCENE = os.path.join(here, "two_pieces.yaml")
 KEPT_PLAN = os.path.join(here, "two_pieces.wpf")
-failures = 0
-
-
-def check(cond, name, why=""):
-    global failures
-    if cond:
-        print(f"ok - {name}")
-    else:
-        failures += 1
-        print(f"not ok - {name}: {why}")
-    return cond
+sys.path.insert(0, os.path.join(repo, "tests"))
+import taplib  # noqa: E402
+from taplib import check  # noqa: E402
 
 
 def run(args, **kw):
@@ -248,10 +240,10 @@ def main():
           r.stderr.strip()[:120])
 
     print(f"# pictures in {art}; scratch {tmp}")
-    if not failures:
+    if not taplib.failures:
         import shutil
         shutil.rmtree(tmp, ignore_errors=True)
-    return 1 if failures else 0
+    return 1 if taplib.failures else 0
 
 
 V_J = ["J1", "J2", "J3", "J4", "J5", "J6"]
