@@ -708,6 +708,22 @@ def tenths_stats(accs, bound_tenths):
     return out
 
 
+def merge_tenths_hist(acc, c):
+    """Adds one --latency-out histogram c (0.1 us bins, values in us; None or
+    empty: nothing) into the accumulator acc (hist keyed by tenths of a us,
+    n, sum_us, overflow, min, max)."""
+    if not c or not c["n"]:
+        return
+    for b, cnt in c["hist"]:
+        key = int(round(b * 10))   # 0.1 us bins, in tenths
+        acc["hist"][key] = acc["hist"].get(key, 0) + cnt
+    acc["n"] += c["n"]
+    acc["sum_us"] += c["mean"] * c["n"]
+    acc["overflow"] += c["overflow"]
+    acc["min"] = c["min"] if acc["min"] is None else min(acc["min"], c["min"])
+    acc["max"] = c["max"] if acc["max"] is None else max(acc["max"], c["max"])
+
+
 def built_with_asan(exe):
     try:
         res = subprocess.run(["ldd", exe], capture_output=True, text=True, timeout=30)
@@ -894,29 +910,9 @@ def bench_exec(cfg):
                 ex["overflow"] += w["overflow"]
                 ex["missed"] += lj["missed_deadlines"]
                 for kind in EXEC_KINDS:
-                    c, acc = lj["compute_us"][kind], comp[kind]
-                    if not c["n"]:
-                        continue
-                    for b, cnt in c["hist"]:
-                        key = int(round(b * 10))   # 0.1 us bins, in tenths
-                        acc["hist"][key] = acc["hist"].get(key, 0) + cnt
-                    acc["n"] += c["n"]
-                    acc["sum_us"] += c["mean"] * c["n"]
-                    acc["overflow"] += c["overflow"]
-                    acc["min"] = c["min"] if acc["min"] is None else min(acc["min"], c["min"])
-                    acc["max"] = c["max"] if acc["max"] is None else max(acc["max"], c["max"])
+                    merge_tenths_hist(comp[kind], lj["compute_us"][kind])
                 for ph in EXEC_PHASES:
-                    c, acc = (lj.get("phase_us") or {}).get(ph), phases[ph]
-                    if not c or not c["n"]:
-                        continue
-                    for b, cnt in c["hist"]:
-                        key = int(round(b * 10))   # 0.1 us bins, in tenths
-                        acc["hist"][key] = acc["hist"].get(key, 0) + cnt
-                    acc["n"] += c["n"]
-                    acc["sum_us"] += c["mean"] * c["n"]
-                    acc["overflow"] += c["overflow"]
-                    acc["min"] = c["min"] if acc["min"] is None else min(acc["min"], c["min"])
-                    acc["max"] = c["max"] if acc["max"] is None else max(acc["max"], c["max"])
+                    merge_tenths_hist(phases[ph], (lj.get("phase_us") or {}).get(ph))
                 info["cpu_dma_latency_held_us"] = lj.get("cpu_dma_latency_held_us")
                 tw = lj["tick_work_us"]
                 if tw["n"]:

@@ -172,18 +172,24 @@ static int rx_single(int fd)
     }
 }
 
-static int rx_batch(int fd)
+/* One frame per message, for recvmmsg / sendmmsg. */
+static void fill_mmsg(struct mmsghdr *mm, struct iovec *iov, struct can_frame *f, int n)
 {
-    static struct can_frame f[RX_BATCH];
-    static struct iovec iov[RX_BATCH];
-    static struct mmsghdr mm[RX_BATCH];
-    memset(mm, 0, sizeof mm);
-    for (int i = 0; i < RX_BATCH; i++) {
+    memset(mm, 0, (size_t)n * sizeof mm[0]);
+    for (int i = 0; i < n; i++) {
         iov[i].iov_base = &f[i];
         iov[i].iov_len = sizeof f[i];
         mm[i].msg_hdr.msg_iov = &iov[i];
         mm[i].msg_hdr.msg_iovlen = 1;
     }
+}
+
+static int rx_batch(int fd)
+{
+    static struct can_frame f[RX_BATCH];
+    static struct iovec iov[RX_BATCH];
+    static struct mmsghdr mm[RX_BATCH];
+    fill_mmsg(mm, iov, f, RX_BATCH);
     int n = recvmmsg(fd, mm, RX_BATCH, MSG_DONTWAIT, NULL);
     if (n < 0) {
         if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return 0;
@@ -202,13 +208,7 @@ static void tx_batch(int fd, struct can_frame *tx)
 {
     struct iovec iov[TX_FRAMES];
     struct mmsghdr mm[TX_FRAMES];
-    memset(mm, 0, sizeof mm);
-    for (int i = 0; i < TX_FRAMES; i++) {
-        iov[i].iov_base = &tx[i];
-        iov[i].iov_len = sizeof tx[i];
-        mm[i].msg_hdr.msg_iov = &iov[i];
-        mm[i].msg_hdr.msg_iovlen = 1;
-    }
+    fill_mmsg(mm, iov, tx, TX_FRAMES);
     int sent = 0;
     while (sent < TX_FRAMES) {
         int n = sendmmsg(fd, mm + sent, (unsigned)(TX_FRAMES - sent), 0);

@@ -40,15 +40,6 @@ def main():
     return 1 if taplib.failures else 0
 
 
-def built_with_asan(exe):
-    """True when exe links the ASan runtime (a SAN=1 build)."""
-    try:
-        res = subprocess.run(["ldd", exe], capture_output=True, text=True, timeout=30)
-    except OSError:
-        return False
-    return "libasan" in res.stdout
-
-
 def parser_unit():
     # A --stats-json object as planner/main.cpp writes it, with distinct numbers.
     stats = {"scene": "formation9", "algorithm": "paper", "seed": 1, "status": "planned", "failure": "",
@@ -282,7 +273,7 @@ def run_all(build, scratch, out):
     E = json.load(open(os.path.join(out, "data", "exec.json")))
     check(E.get("measured") == "executive", "exec: the real executive was measured", str(E.get("skipped", ""))[:300])
     exe = os.path.join(build, "bin", "executive")
-    asan_exec = built_with_asan(exe)
+    asan_exec = bench.built_with_asan(exe)
     for rate in ("500", "1000"):
         r = E.get("rates", {}).get(rate)
         if not check(r is not None and r.get("replays"), "exec %s Hz: at least one real-time replay" % rate):
@@ -358,7 +349,7 @@ def run_all(build, scratch, out):
     exe = os.path.join(build, "bench", "exec_bench")
     # callgrind cannot run an ASan binary (SAN=1): its instruction counts are
     # skipped then, everything else is still checked.
-    asan = built_with_asan(exe)
+    asan = bench.built_with_asan(exe)
     for kind in ("joint", "line"):
         t = E["ticks"][kind]
         if asan:
