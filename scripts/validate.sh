@@ -31,12 +31,12 @@ for n in ${FORMATIONS:-1 2 3 4 5}; do
   fi
   echo "ok - formation$n: independent checker"
   for mode in ${MODES:-lockstep}; do
+    # hil.sh picks the guest clock: instruction-counted for real time.
     case "$mode" in
-      lockstep) clock= ;;
-      realtime) clock=${VM_ICOUNT-0} ;;
+      lockstep|realtime) ;;
       *) echo "not ok - MODES: '$mode' is neither lockstep nor realtime"; exit 2 ;;
     esac
-    VM_ICOUNT=$clock VM_TIMEOUT=${VM_TIMEOUT:-3600} VM_SMP=${VM_SMP:-1} SCENE="$scene" PLAN="$d/plan.wpf" \
+    VM_TIMEOUT=${VM_TIMEOUT:-3600} VM_SMP=${VM_SMP:-1} SCENE="$scene" PLAN="$d/plan.wpf" \
       HIL_OUT="$d/$mode" HIL_MODE=$mode HIL_LCM_LOG=0 bash tools/vm/hil.sh >"$d/$mode.log" 2>&1
     rc=$?
     if [ $rc -eq 0 ]; then echo "ok - formation$n: $mode replay over vcan reached DONE"

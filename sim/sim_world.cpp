@@ -645,11 +645,12 @@ void World::near(dGeomID g1, dGeomID g2)
 
 void World::reduce_patches(int s, int e)
 {
-    // order_[s, e) are one body pair's contacts. Each pass takes the first
-    // kept, not yet visited one as a patch's seed, gathers the kept contacts
-    // whose normals are within reduce_cos of it, and keeps four of them.
-    // Deterministic: ties go to the earlier contact in order_.
-    for (int i = s; i < e; i++) raw_[(size_t)order_[(size_t)i]].keep &= 1;   // bit 1: visited
+    // order_[s, e) are one body pair's contacts, keep 0 or 1. Each pass takes
+    // the first kept, not yet visited one as a patch's seed, gathers the kept
+    // contacts whose normals are within reduce_cos of it, and keeps four of
+    // them. While this runs, bit 1 of keep marks a visited contact (3: kept,
+    // 2: left out); the last loop clears it. Deterministic: ties go to the
+    // earlier contact in order_.
     for (int seed = s; seed < e; seed++) {
         RawContact &S = raw_[(size_t)order_[(size_t)seed]];
         if (S.keep != 1) continue;
