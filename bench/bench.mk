@@ -14,6 +14,7 @@
 #   $(BENCH_BIN)/alloc_count.so      LD_PRELOAD heap-call counter for the real executive's loop
 #   $(BENCH_BIN)/alloc_probe         its positive control (heap calls inside a clock_nanosleep loop)
 #   $(BENCH_BIN)/link_cost           the kernel's cost of the loop's CAN link (socketpair): per frame, waking the peer, batched syscalls
+#   $(BENCH_BIN)/servo_peer          arm and gripper nodes as ideal servos (the executive's loop without the sim's load)
 #   $(BENCH_BIN)/sim_bench           sim World real-time factor, idle and holding a piece
 #   $(BENCH_BIN)/ompl_status_names   OMPL's status enum for the benchmark log
 
@@ -43,6 +44,11 @@ $(BENCH_BIN)/link_cost: $(call objs,$(BENCH_LINK_SRCS)) $(LIB_CANPROTO)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDSAN) -o $@ $^
 
+BENCH_PEER_SRCS := bench/servo_peer.c
+$(BENCH_BIN)/servo_peer: $(call objs,$(BENCH_PEER_SRCS)) $(LIB_WPF) $(LIB_CANPROTO) $(LIB_KIN)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDSAN) -o $@ $^ -lm
+
 BENCH_SIM_SRCS := bench/sim_bench.cpp
 $(call objs,$(BENCH_SIM_SRCS)): EXTRA_CXXFLAGS := $(SIM_CXXFLAGS)
 $(call objs,$(BENCH_SIM_SRCS)): EXTRA_CPPFLAGS := -I.
@@ -57,7 +63,8 @@ $(BENCH_BIN)/ompl_status_names: $(call objs,$(BENCH_OMPL_SRCS))
 	$(CXX) $(LDSAN) -o $@ $^ $(call pc_libs,ompl)
 
 BENCH_TOOLS := $(BENCH_BIN)/exec_bench $(BENCH_BIN)/sim_bench $(BENCH_BIN)/ompl_status_names \
-               $(BENCH_BIN)/alloc_count.so $(BENCH_BIN)/alloc_probe $(BENCH_BIN)/link_cost
+               $(BENCH_BIN)/alloc_count.so $(BENCH_BIN)/alloc_probe $(BENCH_BIN)/link_cost \
+               $(BENCH_BIN)/servo_peer
 BENCH_PROGS := $(filter $(BIN)/planner $(BIN)/executive $(BIN)/sim,$(BINS))
 
 .PHONY: bench bench-tools

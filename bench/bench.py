@@ -746,14 +746,15 @@ def exec_loop_plan(cfg):
     return plan, None
 
 
-def exec_replay(cfg, plan, rate, tag, shim, beside=None):
+def exec_replay(cfg, plan, rate, tag, shim, beside=None, peer=None):
     """One real-time replay of plan by the real executive against the real sim
     (tools/dev/replay_local.py --realtime --lcm-netns, socketpair link), with
     --latency-out and, unless shim is None, alloc_count.so preloaded in the
     executive; beside (a command, e.g. cyclictest without -l) runs during the
     replay, from BESIDE_DELAY_S after its start until the executive has
-    written its latency file (SIGINT). Returns (latency JSON or None, alloc
-    JSON or None, info, beside's result or None)."""
+    written its latency file (SIGINT); peer (a path, build/bench/servo_peer)
+    runs in the sim's place. Returns (latency JSON or None, alloc JSON or
+    None, info, beside's result or None)."""
     rl = os.path.join(REPO, "tools", "dev", "replay_local.py")
     rout = os.path.join(cfg.work, "exec_loop", tag)
     os.makedirs(rout, exist_ok=True)
@@ -773,6 +774,8 @@ def exec_replay(cfg, plan, rate, tag, shim, beside=None):
         cmd += ["--exec-env", "LD_PRELOAD=" + shim, "--exec-env", "ALLOC_COUNT_OUT=" + alloc]
     if cfg.exec_stop_after:
         cmd += ["--stop-after", "%g" % cfg.exec_stop_after]
+    if peer:
+        cmd += ["--peer", peer]
     env = dict(os.environ)
     env["BUILD"] = cfg.work   # replay_local.py runs $BUILD/bin/{sim,executive}: the snapshot
     if beside:
@@ -858,138 +861,165 @@ def bench_exec(cfg):
     cyc = shutil.which("cyclictest")
     if not cyc:
         out["cyclictest_missing"] = "cyclictest not installed (rt-tests; make deps)"
+    # The same measurement twice per rate: against the real sim (out["rates"])
+    # and against build/bench/servo_peer, the arm and gripper nodes as ideal
+    # servos that cost nearly nothing (out["rates_servo"]): on this 2-CPU
+    # machine the sim's physics beside the executive raises the latency of
+    # the executive's CPU (bench/EXEC_LATENCY.md, finding 2); on hardware the
+    # servos are other computers.
+    servo = os.path.join(cfg.build, "bench", "servo_peer")
+    peers = [("sim", None, "rates")]
+    if os.access(servo, os.X_OK):
+        peers.insert(0, ("servo_peer", servo, "rates_servo"))
+    else:
+        out["servo_peer_missing"] = "%s not built" % os.path.relpath(servo, REPO)
     for rate in (500, 1000):
-        period_us = int(round(1e6 / rate))
-        target = int(round(cfg.exec_seconds * rate))
-        ex_hist, cy_hist, cyb_hist = {}, {}, {}
-        comp = {k: {"hist": {}, "n": 0, "sum_us": 0.0, "min": None, "max": None, "overflow": 0} for k in EXEC_KINDS}
-        phases = {k: {"hist": {}, "n": 0, "sum_us": 0.0, "min": None, "max": None, "overflow": 0}
-                  for k in EXEC_PHASES}
-        ex = {"min": None, "max": None, "n": 0, "missed": 0, "overflow": 0, "loads": [], "replays": [],
-              "alloc": {k: {"allocs": 0, "frees": 0} for k in ALLOC_SECTIONS}, "alloc_files": 0, "work_max": None,
-              "work_sum": 0.0, "work_n": 0}
-        cy = {"min": None, "max": None, "n": 0, "expected": 0, "overflows": 0, "loads": [], "cmds": []}
-        cyb = {"min": None, "max": None, "n": 0, "overflows": 0, "loads": [], "cmds": [], "wall_s": []}
-        k = 0
-        while ex["n"] < target and k < cfg.exec_max_replays:
-            k += 1
-            bcmd = cyclictest_beside_cmd(cyc, period_us, cfg.exec_cpu) if cyc else None
-            lj, aj, info, bres = exec_replay(cfg, plan, rate, "%d-%d" % (rate, k), shim_use, bcmd)
-            if bres is not None:
-                c = parse_cyclictest(bres["out"])
-                cyb["loads"].append(bres["load_before"][0])
-                cyb["cmds"].append(" ".join(bcmd[1:]))
-                cyb["wall_s"].append(bres["wall_s"])
-                # SIGINT ends it: exit 0 after its summary; anything else (or no summary) is an error.
-                if c["total"] is None:
-                    cyb.setdefault("errors", []).append("exit %s, no summary: %s" % (bres["rc"], bres["err"][-300:]))
-                for b, n in c["hist"].items():
-                    cyb_hist[b] = cyb_hist.get(b, 0) + n
-                if c["min"] is not None:
-                    cyb["min"] = c["min"] if cyb["min"] is None else min(cyb["min"], c["min"])
-                    cyb["max"] = c["max"] if cyb["max"] is None else max(cyb["max"], c["max"])
-                cyb["n"] += c["total"] or 0
-                cyb["overflows"] += c["overflows"] or 0
-                info["cyclictest_beside_samples"] = c["total"]
-                info["cyclictest_beside_max_us"] = c["max"]
-            ex["loads"].append(info["load"])
-            ticks = 0
-            if lj:
-                w = lj["wake_latency_us"]
-                info.update({"wakeups": w["n"], "sleeps_interrupted": lj["sleeps_interrupted"],
-                             "wake_latency_max_us": w["max"],
-                             "missed": lj["missed_deadlines"], "ticks": lj["ticks"],
-                             "final_state_json": lj["final_state"], "rt_active_json": lj["rt_active"]})
-                ticks = w["n"]
-                for b, c in w["hist"]:
-                    ex_hist[int(round(b))] = ex_hist.get(int(round(b)), 0) + c
-                if w["n"]:
-                    ex["min"] = w["min"] if ex["min"] is None else min(ex["min"], w["min"])
-                    ex["max"] = w["max"] if ex["max"] is None else max(ex["max"], w["max"])
-                ex["n"] += w["n"]
-                ex["overflow"] += w["overflow"]
-                ex["missed"] += lj["missed_deadlines"]
-                for kind in EXEC_KINDS:
-                    merge_tenths_hist(comp[kind], lj["compute_us"][kind])
-                for ph in EXEC_PHASES:
-                    merge_tenths_hist(phases[ph], (lj.get("phase_us") or {}).get(ph))
-                info["cpu_dma_latency_held_us"] = lj.get("cpu_dma_latency_held_us")
-                tw = lj["tick_work_us"]
-                if tw["n"]:
-                    ex["work_sum"] += tw["mean"] * tw["n"]
-                    ex["work_n"] += tw["n"]
-                    ex["work_max"] = tw["max"] if ex["work_max"] is None else max(ex["work_max"], tw["max"])
-            if aj:
-                ex["alloc_files"] += 1
-                for sec in ALLOC_SECTIONS:
-                    for what in ("allocs", "frees"):
-                        ex["alloc"][sec][what] += aj[sec][what]
-                info["alloc_sleeps"] = aj["sleeps"]
-                info["alloc_in_ticks"] = aj["in_ticks"]["allocs"]
-            ex["replays"].append(info)
-            log("exec %d Hz replay %d: %s, %d wake-ups, %s (load %s)" % (
-                rate, k, info.get("final_state"), ticks, info.get("fault") or info.get("error") or "ok",
-                info["load"]))
-            if cyc and ticks > 0:
-                res, c, ccmd = run_cyclictest(cyc, period_us, ticks, cfg.exec_cpu)
-                cy["loads"].append(res["load_before"][0])
-                cy["cmds"].append(ccmd)
-                if res["rc"] != 0:
-                    cy.setdefault("errors", []).append("exit %s: %s" % (res["rc"], res["err"][-300:]))
-                for b, n in c["hist"].items():
-                    cy_hist[b] = cy_hist.get(b, 0) + n
-                if c["min"] is not None:
-                    cy["min"] = c["min"] if cy["min"] is None else min(cy["min"], c["min"])
-                    cy["max"] = c["max"] if cy["max"] is None else max(cy["max"], c["max"])
-                cy["n"] += c["total"] or 0
-                cy["expected"] += ticks
-                cy["overflows"] += c["overflows"] or 0
-                log("cyclictest %d Hz, %d loops: max %s us (load %s)" % (rate, ticks, c["max"], cy["loads"][-1]))
-            elif ticks == 0:
-                break   # a replay that ran no loop: a set-up failure, do not repeat it
-        r = {"executive": lat_stats(ex_hist, ex["min"], ex["max"], ex["n"], period_us, ex["missed"], ex["overflow"],
-                                    EXEC_LAT_BOUND_US),
-             "load_exec": ex["loads"], "replays": ex["replays"], "hist_exec": sorted(ex_hist.items()),
-             "rt_active": bool(ex["replays"]) and all(i.get("rt_active_json") == 1 for i in ex["replays"]),
-             "all_done": bool(ex["replays"]) and all(i.get("final_state") == "DONE" for i in ex["replays"]),
-             "tick_work": {"n": ex["work_n"], "mean_us": ex["work_sum"] / ex["work_n"] if ex["work_n"] else None,
-                           "max_us": ex["work_max"]}}
-        if shim_use:
-            complete = ex["alloc_files"] == len(ex["replays"]) and ex["alloc_files"] > 0
-            r["alloc"] = ex["alloc"]
-            r["allocations"] = ex["alloc"]["in_ticks"]["allocs"] if complete else None
-            r["frees"] = ex["alloc"]["in_ticks"]["frees"] if complete else None
-            if not complete:
-                r["alloc_error"] = "alloc_count.so wrote %d of %d files" % (ex["alloc_files"], len(ex["replays"]))
-        else:
-            r["allocations"] = None
-        r["compute_in_loop"] = tenths_stats(comp, 20000)   # bound 2 ms
-        r["phases_in_loop"] = tenths_stats(phases, 5000)   # bound 500 us
-        r["cpu_dma_latency_held"] = bool(ex["replays"]) and all(
-            i.get("cpu_dma_latency_held_us") is not None for i in ex["replays"])
-        if cyc:
-            # -l LOOPS: cyclictest skips the cycles that a late wake-up overran: loops asked - counted.
-            r["cyclictest"] = lat_stats(cy_hist, cy["min"], cy["max"], cy["n"], period_us,
-                                        max(0, cy["expected"] - cy["n"]), cy["overflows"], EXEC_LAT_BOUND_US)
-            r["load_cyclictest"] = cy["loads"]
-            r["errors_cyclictest"] = cy.get("errors", [])
-            r["cmds_cyclictest"] = cy["cmds"]
-            r["hist_cyclictest"] = sorted(cy_hist.items())
-            e, c = r["executive"], r["cyclictest"]
-            r["ratio_p99"] = e["p99"] / c["p99"] if e["p99"] is not None and c["p99"] else None
-            r["ratio_max"] = e["max"] / c["max"] if e["max"] is not None and c["max"] else None
-            r["cyclictest_beside"] = lat_stats(cyb_hist, cyb["min"], cyb["max"], cyb["n"], period_us, None,
-                                               cyb["overflows"], EXEC_LAT_BOUND_US)
-            r["load_cyclictest_beside"] = cyb["loads"]
-            r["errors_cyclictest_beside"] = cyb.get("errors", [])
-            r["cmds_cyclictest_beside"] = cyb["cmds"]
-            r["wall_s_cyclictest_beside"] = cyb["wall_s"]
-            r["hist_cyclictest_beside"] = sorted(cyb_hist.items())
-            cb = r["cyclictest_beside"]
-            r["ratio_p99_beside"] = e["p99"] / cb["p99"] if e["p99"] is not None and cb["p99"] else None
-            r["ratio_max_beside"] = e["max"] / cb["max"] if e["max"] is not None and cb["max"] else None
-        out["rates"][str(rate)] = r
+        for pname, peer, key in peers:
+            out.setdefault(key, {})[str(rate)] = exec_rate(cfg, plan, rate, shim_use, cyc, pname, peer)
+    exec_tick_figures(cfg, out, exb)
+    out["machine"] = machine_info()
+    return out
 
+
+def merge_cyclictest(acc, hist, c):
+    """Adds one parsed cyclictest run c (parse_cyclictest) to acc (min, max, n,
+    overflows) and to hist (bin us -> count)."""
+    for b, n in c["hist"].items():
+        hist[b] = hist.get(b, 0) + n
+    if c["min"] is not None:
+        acc["min"] = c["min"] if acc["min"] is None else min(acc["min"], c["min"])
+        acc["max"] = c["max"] if acc["max"] is None else max(acc["max"], c["max"])
+    acc["n"] += c["total"] or 0
+    acc["overflows"] += c["overflows"] or 0
+
+
+def exec_rate(cfg, plan, rate, shim_use, cyc, pname, peer):
+    """One rate of section 2 against one peer (the sim, or PEER): replays
+    until cfg.exec_seconds of ticks, cyclictest beside each and after each."""
+    period_us = int(round(1e6 / rate))
+    target = int(round(cfg.exec_seconds * rate))
+    ex_hist, cy_hist, cyb_hist = {}, {}, {}
+    comp = {k: {"hist": {}, "n": 0, "sum_us": 0.0, "min": None, "max": None, "overflow": 0} for k in EXEC_KINDS}
+    phases = {k: {"hist": {}, "n": 0, "sum_us": 0.0, "min": None, "max": None, "overflow": 0}
+              for k in EXEC_PHASES}
+    ex = {"min": None, "max": None, "n": 0, "missed": 0, "overflow": 0, "loads": [], "replays": [],
+          "alloc": {k: {"allocs": 0, "frees": 0} for k in ALLOC_SECTIONS}, "alloc_files": 0, "work_max": None,
+          "work_sum": 0.0, "work_n": 0}
+    cy = {"min": None, "max": None, "n": 0, "expected": 0, "overflows": 0, "loads": [], "cmds": []}
+    cyb = {"min": None, "max": None, "n": 0, "overflows": 0, "loads": [], "cmds": [], "wall_s": []}
+    k = 0
+    while ex["n"] < target and k < cfg.exec_max_replays:
+        k += 1
+        bcmd = cyclictest_beside_cmd(cyc, period_us, cfg.exec_cpu) if cyc else None
+        lj, aj, info, bres = exec_replay(cfg, plan, rate, "%s-%d-%d" % (pname, rate, k), shim_use, bcmd, peer)
+        if bres is not None:
+            c = parse_cyclictest(bres["out"])
+            cyb["loads"].append(bres["load_before"][0])
+            cyb["cmds"].append(" ".join(bcmd[1:]))
+            cyb["wall_s"].append(bres["wall_s"])
+            # SIGINT ends it: exit 0 after its summary; anything else (or no summary) is an error.
+            if c["total"] is None:
+                cyb.setdefault("errors", []).append("exit %s, no summary: %s" % (bres["rc"], bres["err"][-300:]))
+            merge_cyclictest(cyb, cyb_hist, c)
+            info["cyclictest_beside_samples"] = c["total"]
+            info["cyclictest_beside_max_us"] = c["max"]
+        ex["loads"].append(info["load"])
+        ticks = 0
+        if lj:
+            w = lj["wake_latency_us"]
+            info.update({"wakeups": w["n"], "sleeps_interrupted": lj["sleeps_interrupted"],
+                         "wake_latency_max_us": w["max"],
+                         "missed": lj["missed_deadlines"], "ticks": lj["ticks"],
+                         "final_state_json": lj["final_state"], "rt_active_json": lj["rt_active"]})
+            ticks = w["n"]
+            for b, c in w["hist"]:
+                ex_hist[int(round(b))] = ex_hist.get(int(round(b)), 0) + c
+            if w["n"]:
+                ex["min"] = w["min"] if ex["min"] is None else min(ex["min"], w["min"])
+                ex["max"] = w["max"] if ex["max"] is None else max(ex["max"], w["max"])
+            ex["n"] += w["n"]
+            ex["overflow"] += w["overflow"]
+            ex["missed"] += lj["missed_deadlines"]
+            for kind in EXEC_KINDS:
+                merge_tenths_hist(comp[kind], lj["compute_us"][kind])
+            for ph in EXEC_PHASES:
+                merge_tenths_hist(phases[ph], (lj.get("phase_us") or {}).get(ph))
+            info["cpu_dma_latency_held_us"] = lj.get("cpu_dma_latency_held_us")
+            tw = lj["tick_work_us"]
+            if tw["n"]:
+                ex["work_sum"] += tw["mean"] * tw["n"]
+                ex["work_n"] += tw["n"]
+                ex["work_max"] = tw["max"] if ex["work_max"] is None else max(ex["work_max"], tw["max"])
+        if aj:
+            ex["alloc_files"] += 1
+            for sec in ALLOC_SECTIONS:
+                for what in ("allocs", "frees"):
+                    ex["alloc"][sec][what] += aj[sec][what]
+            info["alloc_sleeps"] = aj["sleeps"]
+            info["alloc_in_ticks"] = aj["in_ticks"]["allocs"]
+        ex["replays"].append(info)
+        log("exec %d Hz replay %d against the %s: %s, %d wake-ups, %s (load %s)" % (
+            rate, k, pname, info.get("final_state"), ticks, info.get("fault") or info.get("error") or "ok",
+            info["load"]))
+        if cyc and ticks > 0:
+            res, c, ccmd = run_cyclictest(cyc, period_us, ticks, cfg.exec_cpu)
+            cy["loads"].append(res["load_before"][0])
+            cy["cmds"].append(ccmd)
+            if res["rc"] != 0:
+                cy.setdefault("errors", []).append("exit %s: %s" % (res["rc"], res["err"][-300:]))
+            merge_cyclictest(cy, cy_hist, c)
+            cy["expected"] += ticks
+            log("cyclictest %d Hz, %d loops: max %s us (load %s)" % (rate, ticks, c["max"], cy["loads"][-1]))
+        elif ticks == 0:
+            break   # a replay that ran no loop: a set-up failure, do not repeat it
+    r = {"executive": lat_stats(ex_hist, ex["min"], ex["max"], ex["n"], period_us, ex["missed"], ex["overflow"],
+                                EXEC_LAT_BOUND_US),
+         "load_exec": ex["loads"], "replays": ex["replays"], "hist_exec": sorted(ex_hist.items()),
+         "rt_active": bool(ex["replays"]) and all(i.get("rt_active_json") == 1 for i in ex["replays"]),
+         "all_done": bool(ex["replays"]) and all(i.get("final_state") == "DONE" for i in ex["replays"]),
+         "tick_work": {"n": ex["work_n"], "mean_us": ex["work_sum"] / ex["work_n"] if ex["work_n"] else None,
+                       "max_us": ex["work_max"]}}
+    if shim_use:
+        complete = ex["alloc_files"] == len(ex["replays"]) and ex["alloc_files"] > 0
+        r["alloc"] = ex["alloc"]
+        r["allocations"] = ex["alloc"]["in_ticks"]["allocs"] if complete else None
+        r["frees"] = ex["alloc"]["in_ticks"]["frees"] if complete else None
+        if not complete:
+            r["alloc_error"] = "alloc_count.so wrote %d of %d files" % (ex["alloc_files"], len(ex["replays"]))
+    else:
+        r["allocations"] = None
+    r["compute_in_loop"] = tenths_stats(comp, 20000)   # bound 2 ms
+    r["phases_in_loop"] = tenths_stats(phases, 5000)   # bound 500 us
+    r["cpu_dma_latency_held"] = bool(ex["replays"]) and all(
+        i.get("cpu_dma_latency_held_us") is not None for i in ex["replays"])
+    if cyc:
+        # -l LOOPS: cyclictest skips the cycles that a late wake-up overran: loops asked - counted.
+        r["cyclictest"] = lat_stats(cy_hist, cy["min"], cy["max"], cy["n"], period_us,
+                                    max(0, cy["expected"] - cy["n"]), cy["overflows"], EXEC_LAT_BOUND_US)
+        r["load_cyclictest"] = cy["loads"]
+        r["errors_cyclictest"] = cy.get("errors", [])
+        r["cmds_cyclictest"] = cy["cmds"]
+        r["hist_cyclictest"] = sorted(cy_hist.items())
+        e, c = r["executive"], r["cyclictest"]
+        r["ratio_p99"] = e["p99"] / c["p99"] if e["p99"] is not None and c["p99"] else None
+        r["ratio_max"] = e["max"] / c["max"] if e["max"] is not None and c["max"] else None
+        r["cyclictest_beside"] = lat_stats(cyb_hist, cyb["min"], cyb["max"], cyb["n"], period_us, None,
+                                           cyb["overflows"], EXEC_LAT_BOUND_US)
+        r["load_cyclictest_beside"] = cyb["loads"]
+        r["errors_cyclictest_beside"] = cyb.get("errors", [])
+        r["cmds_cyclictest_beside"] = cyb["cmds"]
+        r["wall_s_cyclictest_beside"] = cyb["wall_s"]
+        r["hist_cyclictest_beside"] = sorted(cyb_hist.items())
+        cb = r["cyclictest_beside"]
+        r["ratio_p99_beside"] = e["p99"] / cb["p99"] if e["p99"] is not None and cb["p99"] else None
+        r["ratio_max_beside"] = e["max"] / cb["max"] if e["max"] is not None and cb["max"] else None
+    r["peer"] = pname
+    return r
+
+
+def exec_tick_figures(cfg, out, exb):
+    """Section 2's figures outside the real-time replays: link_cost, exec_bench
+    ticks natively and under callgrind."""
     # The kernel's cost of the link (bench/link_cost.c): per frame, waking the peer, batched syscalls.
     lc = os.path.join(cfg.build, "bench", "link_cost")
     if os.access(lc, os.X_OK):
@@ -1048,8 +1078,6 @@ def bench_exec(cfg):
             t["callgrind_error"] = "valgrind not installed (make deps)"
         out["ticks"][kind] = t
         log("exec ticks %s: %s" % (kind, {k: v for k, v in t.items() if not k.endswith("cmd")}))
-    out["machine"] = machine_info()
-    return out
 
 
 def plot_exec(cfg, data):
@@ -1058,17 +1086,22 @@ def plot_exec(cfg, data):
     import matplotlib.pyplot as plt
     rates = sorted(data["rates"], key=int)
     real = data.get("measured") == "executive"
-    fig, axes = plt.subplots(1, len(rates), figsize=(6 * len(rates), 4), squeeze=False)
+    fig, axes = plt.subplots(1, len(rates), figsize=(6.5 * len(rates), 4.5), squeeze=False)
     for ax, rate in zip(axes[0], rates):
         r = data["rates"][rate]
-        for key, label, color, ov in (
-                ("hist_exec", "executive (real: CAN over socketpair, LCM)" if real else
-                 "exec_bench (executive tick code)", "tab:blue", r.get("executive", {}).get("overflow") or 0),
-                ("hist_cyclictest", "cyclictest after each replay (FIFO 80)" if real else "cyclictest", "tab:gray",
-                 (r.get("cyclictest") or {}).get("overflow") or 0),
-                ("hist_cyclictest_beside", "cyclictest beside each replay (FIFO %d)" % BESIDE_FIFO_PRIORITY,
-                 "tab:orange", (r.get("cyclictest_beside") or {}).get("overflow") or 0)):
-            h = r.get(key)
+        rs = (data.get("rates_servo") or {}).get(rate) or {}
+        for key, label, color, ov, style, src in (
+                ("hist_exec", "executive against the sim (CAN over socketpair, LCM)" if real else
+                 "exec_bench (executive tick code)", "tab:blue", r.get("executive", {}).get("overflow") or 0, "-", r),
+                ("hist_cyclictest", "cyclictest after each sim replay (FIFO 80)" if real else "cyclictest",
+                 "tab:gray", (r.get("cyclictest") or {}).get("overflow") or 0, "-", r),
+                ("hist_cyclictest_beside", "cyclictest beside each sim replay (FIFO %d)" % BESIDE_FIFO_PRIORITY,
+                 "tab:orange", (r.get("cyclictest_beside") or {}).get("overflow") or 0, "-", r),
+                ("hist_exec", "executive against servo_peer", "tab:green",
+                 (rs.get("executive") or {}).get("overflow") or 0, "--", rs),
+                ("hist_cyclictest", "cyclictest after each servo_peer replay", "black",
+                 (rs.get("cyclictest") or {}).get("overflow") or 0, "--", rs)):
+            h = src.get(key)
             if not h:
                 continue
             xs = [b for b, _ in h]
@@ -1078,7 +1111,7 @@ def plot_exec(cfg, data):
             for _, c in h:
                 ys.append(acc / total)
                 acc -= c
-            ax.step(xs, ys, where="post", label=label, color=color)
+            ax.step(xs, ys, where="post", label=label, color=color, linestyle=style)
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("wake-up latency [us] (log)")
@@ -1086,12 +1119,13 @@ def plot_exec(cfg, data):
         if real:
             n = (r.get("executive") or {}).get("samples") or 0
             k = len(r.get("replays", []))
-            title = "%s Hz: %d executive wake-ups (%.0f s), %d replay%s; cyclictest after / beside" % (
-                rate, n, n / float(rate), k, "" if k == 1 else "s")
+            ns = (rs.get("executive") or {}).get("samples") or 0
+            title = "%s Hz: executive wake-ups: %d against the sim (%d replay%s), %d against servo_peer" % (
+                rate, n, k, "" if k == 1 else "s", ns)
         else:
             title = "%s Hz, %g s each, SCHED_FIFO 80, alternating in %d chunks" % (rate, data["seconds"],
                                                                                  data.get("chunks", 0))
-        ax.set_title(title, fontsize=9)
+        ax.set_title(title, fontsize=8)
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
     fig.tight_layout()
@@ -1511,9 +1545,21 @@ def exec_report(E, B=None):
                    BESIDE_INTERVAL_OFFSET_US), ""]
         if B and B.get("measured") == "executive" and B.get("machine", {}).get("date") != em["date"]:
             md += exec_before_after(E, B)
+        md += ["**Two peers.** Each rate runs twice: against the real sim (above), and against "
+               "`build/bench/servo_peer` (bench/servo_peer.c) in the sim's place: the ARM and GRIPPER nodes of "
+               "the same protocol and codec as ideal servos (the feedback of SYNC n is the setpoint of tick n, the "
+               "gripper moves at the sim's motor rates and a closing move ends STALLED), which sleeps in ppoll "
+               "and answers each SYNC at once, so it costs nearly nothing. Why: on this 2-CPU machine the sim's "
+               "physics beside the executive raises the latency of the executive's CPU by itself (cyclictest "
+               "alone on CPU 1 with the whole replay on CPU 0: p99 178-191 us; bench/EXEC_LATENCY.md, finding 2), "
+               "and cyclictest after each replay runs without it; on hardware the servos are other computers. "
+               "With servo_peer the executive's loop, its CAN link and its LCM I/O are the same; only the load "
+               "of the physics is gone, so the alternating baseline compares like with like. The servo peer is "
+               "a bench fixture: the tests and demonstrations of the system use the real sim.", ""]
+        peer_runs = [(pl, rate, E[rk][rate]) for pl, rk in (("sim", "rates"), ("servo_peer", "rates_servo"))
+                     for rate in sorted(E.get(rk) or {}, key=int)]
         rows = []
-        for rate in sorted(E["rates"], key=int):
-            r = E["rates"][rate]
+        for peer_label, rate, r in peer_runs:
             for who, key, lk in (("executive", "executive", "load_exec"),
                                  ("cyclictest after each replay", "cyclictest", "load_cyclictest"),
                                  ("cyclictest beside each replay (FIFO %d)" % BESIDE_FIFO_PRIORITY,
@@ -1521,37 +1567,36 @@ def exec_report(E, B=None):
                 st = r.get(key)
                 if not st or not st.get("samples"):
                     continue
-                rows.append([rate + " Hz", who, st["min"], fmt_lat(st, "p50"), fmt_lat(st, "p99"),
+                rows.append([rate + " Hz", peer_label, who, st["min"], fmt_lat(st, "p50"), fmt_lat(st, "p99"),
                              fmt_lat(st, "p999"), st["max"], st["samples"], st["missed"], st["later_than_period"],
                              "%.1f-%.1f" % (min(r[lk]), max(r[lk])) if r.get(lk) else "-"])
-        md.append(md_table(["rate", "program", "min us", "median us", "p99 us", "p99.9 us", "max us", "wake-ups",
-                            "missed deadlines", "later than 1 period", "load"], rows))
+        md.append(md_table(["rate", "peer", "program", "min us", "median us", "p99 us", "p99.9 us", "max us",
+                            "wake-ups", "missed deadlines", "later than 1 period", "load"], rows))
         md += ["Missed deadlines: the executive counts ticks whose work ended after the next deadline (run.c's "
                "rule, the schedule then restarts from now); for cyclictest after the replays it is the loops it "
                "skipped after overruns (loops asked - loops measured; beside the replays it runs until stopped: "
                "-). Load: 1-minute load average before each replay / each cyclictest run (2 cores).", ""]
         rr = []
-        for rate in sorted(E["rates"], key=int):
-            r = E["rates"][rate]
+        for peer_label, rate, r in peer_runs:
             al = r.get("alloc") or {}
             states = {}
             for i in r.get("replays", []):
                 states[i.get("final_state") or "?"] = states.get(i.get("final_state") or "?", 0) + 1
-            rr.append([rate + " Hz", r.get("ratio_p99"), r.get("ratio_max"), r.get("ratio_p99_beside"),
+            rr.append([rate + " Hz", peer_label, r.get("ratio_p99"), r.get("ratio_max"), r.get("ratio_p99_beside"),
                        r.get("ratio_max_beside"),
                        "-" if r.get("allocations") is None else "%d (frees %d)" % (r["allocations"], r["frees"]),
                        "%s / %s / %s" % tuple((al.get(k) or {}).get("allocs", "-") for k in (
                            "before_first_sleep", "after_last_sleep", "other_threads_after_first_sleep")),
                        ", ".join("%d %s" % (n, st) for st, n in sorted(states.items())),
                        "yes" if r["rt_active"] else "NO"])
-        md.append(md_table(["rate", "p99 ratio exec/cyclictest after", "max ratio after", "p99 ratio beside",
+        md.append(md_table(["rate", "peer", "p99 ratio exec/cyclictest after", "max ratio after", "p99 ratio beside",
                             "max ratio beside", "heap allocations in the loop",
                             "set-up / exit / other threads", "replays", "SCHED_FIFO + mlockall"], rr))
-        bad = ["%s Hz replay %d: %s (largest wake-up latency of that replay %s us)" % (
-            rate, i + 1, info.get("fault") or ("%s%s" % (info.get("final_state") or "no final state",
+        bad = ["%s Hz replay %d against the %s: %s (largest wake-up latency of that replay %s us)" % (
+            rate, i + 1, pl, info.get("fault") or ("%s%s" % (info.get("final_state") or "no final state",
                                                        ": " + info["error"] if info.get("error") else "")),
             fmt(info.get("wake_latency_max_us")))
-            for rate in sorted(E["rates"], key=int) for i, info in enumerate(E["rates"][rate].get("replays", []))
+            for pl, rate, r in peer_runs for i, info in enumerate(r.get("replays", []))
             if info.get("final_state") != "DONE" and not E.get("stop_after_s")]
         if bad:
             md += ["Replays that did not end DONE (their ticks are in the figures above): " + "; ".join(bad) + ".",
@@ -1567,16 +1612,17 @@ def exec_report(E, B=None):
                "build/bench/alloc_probe, which allocates inside its own clock_nanosleep loop, and checks the "
                "counts against its parameters.%s" % (" " + E["alloc_note"] if E.get("alloc_note") else ""), ""]
         tr = []
-        for rate in sorted(E["rates"], key=int):
-            r = E["rates"][rate]
+        for peer_label, rate, r in peer_runs:
             for kind in EXEC_KINDS:
                 c = r.get("compute_in_loop", {}).get(kind)
                 if c:
-                    tr.append([rate + " Hz", kind, c["n"], c["mean_us"], c["p50_us"], c["p99_us"], c["max_us"]])
+                    tr.append([rate + " Hz", peer_label, kind, c["n"], c["mean_us"], c["p50_us"], c["p99_us"],
+                               c["max_us"]])
             tw = r.get("tick_work") or {}
             if tw.get("n"):
-                tr.append([rate + " Hz", "whole tick (any kind)", tw["n"], tw["mean_us"], "-", "-", tw["max_us"]])
-        md.append(md_table(["rate", "segment kind", "ticks", "mean us", "median us", "p99 us", "max us"], tr))
+                tr.append([rate + " Hz", peer_label, "whole tick (any kind)", tw["n"], tw["mean_us"], "-", "-",
+                           tw["max_us"]])
+        md.append(md_table(["rate", "peer", "segment kind", "ticks", "mean us", "median us", "p99 us", "max us"], tr))
         md += ["Per-tick compute time in the real loop: from the wake-up to the end of the send (CAN feedback "
                "drained, LCM polled, node checks, exec_core_tick, setpoints + SYNC written), by the kind of "
                "segment the tick started in (idle: not RUNNING, e.g. waiting for the nodes at start-up or the "
@@ -1598,13 +1644,14 @@ def exec_report(E, B=None):
                "not comparable with the real executive's." % E.get("tick_plan", ""), ""]
         # Where the compute goes, and what the kernel charges for the link.
         pr = []
-        for rate in sorted(E["rates"], key=int):
+        for peer_label, rate, r in peer_runs:
             for ph in EXEC_PHASES:
-                c = (E["rates"][rate].get("phases_in_loop") or {}).get(ph)
+                c = (r.get("phases_in_loop") or {}).get(ph)
                 if c:
-                    pr.append([rate + " Hz", ph, c["n"], c["mean_us"], c["p50_us"], c["p99_us"], c["max_us"]])
+                    pr.append([rate + " Hz", peer_label, ph, c["n"], c["mean_us"], c["p50_us"], c["p99_us"],
+                               c["max_us"]])
         if pr:
-            md.append(md_table(["rate", "phase", "ticks", "mean us", "median us", "p99 us", "max us"], pr))
+            md.append(md_table(["rate", "peer", "phase", "ticks", "mean us", "median us", "p99 us", "max us"], pr))
             md += ["Where each tick's work goes (`--latency-out` phase_us, every tick, 0.1 us bins): *can_rx* the CAN "
                    "link drained (every queued frame read and decoded, the last read finds it empty), *lcm_rx* the "
                    "LCM notify pipe polled, *core* exec_core_tick (the setpoint and the limit layer, no I/O), "
@@ -1647,16 +1694,22 @@ def exec_report(E, B=None):
         md += ["![executive latency](exec_latency.png)", "",
                "What causes what (measured with perf sched/timer traces, per-tick phase timestamps and paired "
                "replays while the executive was changed; dated, with the load): bench/EXEC_LATENCY.md.", ""]
+        r1s = (E.get("rates_servo") or {}).get("1000", {})
+        if r1s.get("ratio_p99") is not None:
+            table.append(("real executive p99 / cyclictest p99 at 1 kHz, against servo_peer (no physics on the "
+                          "machine)", "%.2f (%s / %s us)" % (
+                              r1s["ratio_p99"], fmt_lat(r1s["executive"], "p99"), fmt_lat(r1s["cyclictest"], "p99")),
+                          "<= 1.5", r1s["ratio_p99"] <= TARGETS["exec_p99_ratio"]))
         r1 = E["rates"].get("1000", {})
         if r1.get("ratio_p99") is not None:
-            table.append(("real executive p99 / cyclictest p99 at 1 kHz", "%.2f (%s / %s us)" % (
+            table.append(("real executive p99 / cyclictest p99 at 1 kHz, against the sim", "%.2f (%s / %s us)" % (
                 r1["ratio_p99"], fmt_lat(r1["executive"], "p99"), fmt_lat(r1["cyclictest"], "p99")), "<= 1.5",
                 r1["ratio_p99"] <= TARGETS["exec_p99_ratio"]))
         if r1.get("ratio_p99_beside") is not None:
-            table.append(("real executive p99 / cyclictest p99 beside the replays at 1 kHz", "%.2f (%s / %s us)" % (
+            table.append(("real executive p99 / cyclictest p99 beside the sim replays at 1 kHz", "%.2f (%s / %s us)" % (
                 r1["ratio_p99_beside"], fmt_lat(r1["executive"], "p99"), fmt_lat(r1["cyclictest_beside"], "p99")),
                 "<= 1.5", r1["ratio_p99_beside"] <= TARGETS["exec_p99_ratio"]))
-        al = [r.get("allocations") for r in E["rates"].values()]
+        al = [r.get("allocations") for _, _, r in peer_runs]
         if al and all(a is not None for a in al):
             table.append(("heap allocations in the real executive's loop (alloc_count.so)", str(sum(al)), "0",
                           sum(al) == 0))
@@ -1678,13 +1731,15 @@ def exec_report(E, B=None):
             ok = isinstance(core["p99_us"], (int, float)) and core["p99_us"] <= TARGETS["tick_compute_us"]
             table.append(("exec_core_tick in the real 1 kHz loop, every kind (median / p99)", "%s / %s us" % (
                 fmt(core["p50_us"]), fmt(core["p99_us"])), "<= 20 us", ok))
-        r1 = E["rates"].get("1000", {}).get("compute_in_loop", {})
-        for kind in ("joint", "line"):
-            c = r1.get(kind)
-            if c:
-                ok = isinstance(c["p99_us"], (int, float)) and c["p99_us"] <= TARGETS["tick_compute_us"]
-                table.append(("tick compute in the real 1 kHz loop incl. CAN/LCM I/O, %s (median / p99)" % kind,
-                              "%s / %s us" % (fmt(c["p50_us"]), fmt(c["p99_us"])), "<= 20 us", ok))
+        for peer_label, rkey in (("the sim", "rates"), ("servo_peer", "rates_servo")):
+            r1 = (E.get(rkey) or {}).get("1000", {}).get("compute_in_loop", {})
+            for kind in ("joint", "line"):
+                c = r1.get(kind)
+                if c:
+                    ok = isinstance(c["p99_us"], (int, float)) and c["p99_us"] <= TARGETS["tick_compute_us"]
+                    table.append(("tick compute in the real 1 kHz loop incl. CAN/LCM I/O, %s, against %s "
+                                  "(median / p99)" % (kind, peer_label),
+                                  "%s / %s us" % (fmt(c["p50_us"]), fmt(c["p99_us"])), "<= 20 us", ok))
     return md, table
 
 

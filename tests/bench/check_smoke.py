@@ -274,46 +274,51 @@ def run_all(build, scratch, out):
     check(E.get("measured") == "executive", "exec: the real executive was measured", str(E.get("skipped", ""))[:300])
     exe = os.path.join(build, "bin", "executive")
     asan_exec = bench.built_with_asan(exe)
-    for rate in ("500", "1000"):
-        r = E.get("rates", {}).get(rate)
-        if not check(r is not None and r.get("replays"), "exec %s Hz: at least one real-time replay" % rate):
+    # Each rate against both peers: the real sim ("rates") and build/bench/servo_peer ("rates_servo").
+    for rate, key, who in [(rt, k, w) for rt in ("500", "1000") for k, w in (("rates", "sim"),
+                                                                              ("rates_servo", "servo_peer"))]:
+        r = E.get(key, {}).get(rate)
+        if not check(r is not None and r.get("replays") and r.get("peer") == who,
+                     "exec %s Hz against the %s: at least one real-time replay" % (rate, who)):
             continue
         n_sum = 0
         for i, info in enumerate(r["replays"]):
             lat = os.path.join(REPO, info["out_dir"], "latency.json")
-            if not check(os.path.exists(lat), "exec %s Hz replay %d: --latency-out file written" % (rate, i + 1),
+            if not check(os.path.exists(lat),
+                         "exec %s Hz %s replay %d: --latency-out file written" % (rate, who, i + 1),
                          info.get("error", "")):
                 continue
             j = json.load(open(lat))
-            check_latency_json(j, "exec %s Hz replay %d" % (rate, i + 1), int(rate))
+            check_latency_json(j, "exec %s Hz %s replay %d" % (rate, who, i + 1), int(rate))
             log = open(os.path.join(REPO, info["out_dir"], "executive.log")).read()
             check(j["final_state"] == "FAULT" and "stopped by signal 2" in log and
                   "final state FAULT" in log,
-                  "exec %s Hz replay %d: written after the FAULT of the SIGINT that stopped it" % (rate, i + 1),
+                  "exec %s Hz %s replay %d: written after the FAULT of the SIGINT that stopped it" % (rate, who, i + 1),
                   "%s; %s" % (j["final_state"], log[-300:]))
             n_sum += j["wake_latency_us"]["n"]
         hist_n = sum(c for _, c in r["hist_exec"]) + r["executive"]["overflow"]
         check(r["executive"]["samples"] == n_sum and hist_n == n_sum,
-              "exec %s Hz: merged histogram adds up to the replays' wake-ups" % rate,
+              "exec %s Hz (%s): merged histogram adds up to the replays' wake-ups" % (rate, who),
               "%d / %d vs %d" % (r["executive"]["samples"], hist_n, n_sum))
         st = r["executive"]
         check(st["min"] is not None and st["min"] <= st["p50"] <= st["p99"] <= st["p999"] <= st["max"],
-              "exec %s Hz: merged min <= median <= p99 <= p99.9 <= max" % rate, str(st))
+              "exec %s Hz (%s): merged min <= median <= p99 <= p99.9 <= max" % (rate, who), str(st))
         if asan_exec:
-            print("ok - exec %s Hz: heap calls in the loop # SKIP executive built with ASan (SAN=1)" % rate)
+            print("ok - exec %s Hz (%s): heap calls in the loop # SKIP executive built with ASan (SAN=1)" % (rate, who))
         else:
             al = r.get("alloc") or {}
             check(r.get("allocations") == 0 and r.get("frees") == 0,
-                  "exec %s Hz: no heap call in the real executive's loop (alloc_count.so)" % rate, str(al))
+                  "exec %s Hz (%s): no heap call in the real executive's loop (alloc_count.so)" % (rate, who), str(al))
             check((al.get("before_first_sleep") or {}).get("allocs", 0) > 0,
-                  "exec %s Hz: alloc_count.so saw the executive's set-up allocations" % rate, str(al))
+                  "exec %s Hz (%s): alloc_count.so saw the executive's set-up allocations" % (rate, who), str(al))
         if shutil.which("cyclictest"):
             c = r.get("cyclictest", {})
             cn = sum(n for _, n in r.get("hist_cyclictest", []))
             check(c.get("samples", 0) > 0 and cn + (c.get("overflow") or 0) == c["samples"],
-                  "cyclictest %s Hz: histogram parsed and adds up to its cycle count" % rate,
+                  "cyclictest %s Hz (%s): histogram parsed and adds up to its cycle count" % (rate, who),
                   "%s + %s vs %s" % (cn, c.get("overflow"), c.get("samples")))
-            check(c.get("samples") == n_sum, "cyclictest %s Hz: as many loops as the executive's wake-ups" % rate,
+            check(c.get("samples") == n_sum,
+                  "cyclictest %s Hz (%s): as many loops as the executive's wake-ups" % (rate, who),
                   "%s vs %s" % (c.get("samples"), n_sum))
             # Beside each replay: started after it, stopped (SIGINT) when the executive wrote its latency file.
             b = r.get("cyclictest_beside") or {}
@@ -322,13 +327,14 @@ def run_all(build, scratch, out):
                   not r.get("errors_cyclictest_beside") and len(r.get("cmds_cyclictest_beside", [])) ==
                   len(r["replays"]) and all(" -p %d " % bench.BESIDE_FIFO_PRIORITY in c
                                             for c in r["cmds_cyclictest_beside"]),
-                  "cyclictest %s Hz beside each replay: its summary read after SIGINT, histogram adds up" % rate,
+                  "cyclictest %s Hz (%s) beside each replay: its summary read after SIGINT, histogram adds up" % (
+                      rate, who),
                   "%s + %s vs %s; %s" % (bn, b.get("overflow"), b.get("samples"), r.get("errors_cyclictest_beside")))
             # It ran during the replay only: fewer cycles than the replay's wake-ups (it starts later and its
             # interval is the period minus a few us, so at most a few more per second).
             per_us = 1e6 / int(rate)
             check(0 < b.get("samples", 0) <= n_sum * per_us / (per_us - bench.BESIDE_INTERVAL_OFFSET_US) + 1,
-                  "cyclictest %s Hz beside: no more cycles than fit in the replays" % rate,
+                  "cyclictest %s Hz (%s) beside: no more cycles than fit in the replays" % (rate, who),
                   "%s vs %s wake-ups" % (b.get("samples"), n_sum))
     # The link's kernel cost (bench/link_cost): both peers, both ways, every tick answered with 4 frames.
     lc = E.get("link_cost") or {}

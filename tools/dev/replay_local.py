@@ -5,7 +5,7 @@ by a socketpair instead of a CAN bus.
     python3 tools/dev/replay_local.py SCENE PLAN [--out DIR] [--lcm-log] [--lcm-url URL] [--lcm-netns]
                                       [--rate HZ] [--realtime] [--sim-arg ARG] [--exec-arg ARG]
                                       [--exec-env NAME=VALUE] [--exec-cpu N] [--sim-cpu N]
-                                      [--sim-fifo PRIO] [--stop-after S] [--sim-prefix CMD]
+                                      [--sim-fifo PRIO] [--stop-after S] [--sim-prefix CMD] [--peer PROG]
 
 Why: on a host without vcan the only bus is the TCG VM, where a formation
 takes minutes; natively the same lockstep replay takes seconds, which is what
@@ -44,6 +44,11 @@ signal", the hold, exit 1).
 --sim-prefix CMD runs the sim under CMD (split like a shell), e.g. 'valgrind
 --tool=callgrind --callgrind-out-file=/tmp/cg.out': instruction counts of the
 sim's physics on a real plan (lockstep waits for it).
+
+--peer PROG runs PROG in the sim's place (PROG --can fd:N PLAN --rate HZ):
+build/bench/servo_peer, the arm and gripper nodes as ideal servos, so that
+bench section 2 can time the executive's loop without the sim's physics on
+the machine. No report.json then; --sim-arg goes to PROG.
 
 Writes OUT/report.json, OUT/sim.log, OUT/executive.log, OUT/status. Exit
 status: the executive's if nonzero, else the sim's.
@@ -110,6 +115,8 @@ def main():
                     help="send SIGINT to the executive after S s of wall time (its signal path: FAULT, hold, exit)")
     ap.add_argument("--sim-prefix", default="", metavar="CMD",
                     help="run the sim under CMD, e.g. 'valgrind --tool=callgrind' (split like a shell)")
+    ap.add_argument("--peer", default=None, metavar="PROG",
+                    help="run PROG (e.g. build/bench/servo_peer) in the sim's place: PROG --can fd:N PLAN --rate HZ")
     ap.add_argument("--in-netns", action="store_true", help=argparse.SUPPRESS)
     a = ap.parse_args()
     exec_env = dict(os.environ)
@@ -172,6 +179,12 @@ def main():
                "--rate", str(a.rate), "--report", os.path.join(out, "report.json")]
     if publish:
         sim_cmd += ["--lcm", lcm_url]
+    if a.peer:
+        if not os.access(a.peer, os.X_OK):
+            print("replay_local: error: --peer %s: not an executable file" % a.peer, file=sys.stderr)
+            return 2
+        sim_cmd = shlex.split(a.sim_prefix) + [a.peer, "--can", "fd:%d" % s_sim.fileno(), a.plan, "--rate",
+                                               str(a.rate)]
     sim_cmd += a.sim_arg
     exec_cmd = [os.path.join(bindir, "executive"), "--can", "fd:%d" % s_exec.fileno(), a.plan] + lock + [
                 "--rate", str(a.rate), "--realtime-priority", "try" if a.realtime else "off",
