@@ -446,7 +446,7 @@ static void run_plan(exec_core_t *c, const exec_feedback_t *fb, exec_setpoint_t 
 }
 
 int exec_limit_layer(const exec_limits_t *lim, const exec_setpoint_t *prev, const exec_setpoint_t *sp,
-                     const double *q_meas_rad, double dt, char *why, int why_len)
+                     const double *q_meas_rad, const double *q_cmd_meas_rad, double dt, char *why, int why_len)
 {
     const double tol = 1.0 + EXEC_LIMIT_CHECK_REL_TOL;
     for (int j = 0; j < UR5E_DOF; j++) {
@@ -479,16 +479,19 @@ int exec_limit_layer(const exec_limits_t *lim, const exec_setpoint_t *prev, cons
                  sp->grip_width_m, sp->grip_rotation_rad);
         return EXEC_LIMIT_REFUSED;
     }
-    /* Last: the arm is not following (blocked, or a servo that lost track): the
-     * last setpoint that left vs the measurement, so that the bound does not
-     * depend on the rate (the new setpoint is a tick of motion further). A
-     * non-finite measurement fails the check as well. */
+    /* Last: the arm is not following (blocked, or a servo that lost track):
+     * the measurement vs the setpoint it answers (the one sent with its SYNC
+     * counter; else the last that left), so that the bound depends neither on
+     * the rate (the new setpoint is a tick of motion further) nor on how late
+     * the feedback arrived (EXEC_SENT_HISTORY). A non-finite measurement
+     * fails the check as well. */
+    const double *q_cmd = q_cmd_meas_rad != NULL ? q_cmd_meas_rad : prev->q_rad;
     for (int j = 0; q_meas_rad != NULL && j < UR5E_DOF; j++) {
-        double e = fabs(prev->q_rad[j] - q_meas_rad[j]);
+        double e = fabs(q_cmd[j] - q_meas_rad[j]);
         if (!(e <= lim->following_max_rad[j])) {
             snprintf(why, (size_t)why_len,
                      "joint %d following error %.6f rad over the bound %.6f (commanded %.6f, measured %.6f)", j + 1, e,
-                     lim->following_max_rad[j], prev->q_rad[j], q_meas_rad[j]);
+                     lim->following_max_rad[j], q_cmd[j], q_meas_rad[j]);
             return EXEC_LIMIT_FOLLOWING;
         }
     }
@@ -515,6 +518,14 @@ static void update_measured_speed(exec_core_t *c, const exec_feedback_t *fb)
     memcpy(c->meas_q_prev_rad, fb->q_rad, sizeof c->meas_q_prev_rad);
     c->meas_counter_prev = fb->counter;
     c->have_meas_prev = 1;
+}
+
+/* The joint setpoint that was sent with SYNC counter n, or NULL when it is
+ * not among the last EXEC_SENT_HISTORY. */
+static const double *sent_setpoint(const exec_core_t *c, uint16_t n)
+{
+    const unsigned k = n % EXEC_SENT_HISTORY;
+    return c->sent_valid[k] && c->sent_counter[k] == n ? c->sent_q_rad[k] : NULL;
 }
 
 exec_hold_state_t exec_core_hold_state(const exec_core_t *c)
@@ -568,9 +579,11 @@ int exec_core_tick(exec_core_t *c, const exec_feedback_t *fb, exec_cmd_t cmd, ex
     const int following = moving && (c->fsm.state == FSM_RUNNING || c->fsm.state == FSM_PAUSED ||
                                       c->fsm.state == FSM_DONE) && fb->valid && fb->fresh;
     const double *q_meas = following ? fb->q_rad : NULL;
+    const double *q_cmd_meas = following ? sent_setpoint(c, fb->counter) : NULL;
+    const double *q_ref = q_cmd_meas != NULL ? q_cmd_meas : c->sp.q_rad;   /* as the limit layer */
     c->following_rad = 0.0;
     for (int j = 0; following && j < UR5E_DOF; j++) {
-        double e = fabs(c->sp.q_rad[j] - fb->q_rad[j]);   /* as the limit layer: the last setpoint that left */
+        double e = fabs(q_ref[j] - fb->q_rad[j]);
         if (e > c->following_rad) c->following_rad = e;
         if (e > c->following_max_rad) {
             c->following_max_rad = e;
@@ -580,7 +593,7 @@ int exec_core_tick(exec_core_t *c, const exec_feedback_t *fb, exec_cmd_t cmd, ex
 
     /* The limit layer: the one check every setpoint passes just before it leaves. */
     char why[160];
-    int lim = exec_limit_layer(&c->limits, &c->sp, &sp, q_meas, c->dt, why, (int)sizeof why);
+    int lim = exec_limit_layer(&c->limits, &c->sp, &sp, q_meas, q_cmd_meas, c->dt, why, (int)sizeof why);
     if (lim != EXEC_LIMIT_OK) {
         if (lim == EXEC_LIMIT_FOLLOWING) {
             const int line = c->seg >= 0 && c->seg < c->plan->num_segments ? c->plan->segments[c->seg].line : 0;
@@ -592,7 +605,7 @@ int exec_core_tick(exec_core_t *c, const exec_feedback_t *fb, exec_cmd_t cmd, ex
         hold_setpoint(c, &sp);
         for (int j = 0; j < UR5E_DOF; j++) sp.qd_rad_s[j] = (sp.q_rad[j] - c->sp.q_rad[j]) / c->dt;
         /* The hold itself is not judged by the following bound (it only decelerates). */
-        if (exec_limit_layer(&c->limits, &c->sp, &sp, NULL, c->dt, why, (int)sizeof why) != EXEC_LIMIT_OK) {
+        if (exec_limit_layer(&c->limits, &c->sp, &sp, NULL, NULL, c->dt, why, (int)sizeof why) != EXEC_LIMIT_OK) {
             /* Not even the hold passes (e.g. a non-finite previous state): repeat the last good setpoint. */
             sp = c->sp;
             memset(sp.qd_rad_s, 0, sizeof sp.qd_rad_s);
@@ -600,6 +613,11 @@ int exec_core_tick(exec_core_t *c, const exec_feedback_t *fb, exec_cmd_t cmd, ex
     }
     c->sp = sp;
     *out = sp;
+    /* The caller sends it with c->counter: kept for the following check of the feedback that answers it. */
+    const unsigned slot = c->counter % EXEC_SENT_HISTORY;
+    memcpy(c->sent_q_rad[slot], sp.q_rad, sizeof c->sent_q_rad[slot]);
+    c->sent_counter[slot] = c->counter;
+    c->sent_valid[slot] = 1;
 
     /* Hold bookkeeping: rest counts only with the command at rest and a fresh measurement. */
     if (c->fsm.state == FSM_FAULT || c->fsm.state == FSM_ESTOP) {

@@ -10,6 +10,7 @@
 
 #include <stdint.h>
 
+#include "exec_limits.h"
 #include "fsm.h"
 #include "jctrl.h"
 #include "traj.h"
@@ -113,6 +114,9 @@ typedef struct {
     /* outputs and limit-layer memory */
     exec_setpoint_t sp;           /* last setpoint that left */
     int have_sp;                  /* sp is valid */
+    double sent_q_rad[EXEC_SENT_HISTORY][UR5E_DOF]; /* joint setpoints of the last ticks, by counter % N [rad] */
+    uint16_t sent_counter[EXEC_SENT_HISTORY];       /* the SYNC counter each was sent with */
+    uint8_t sent_valid[EXEC_SENT_HISTORY];          /* 1: the slot holds a setpoint that left */
 
     /* telemetry */
     long tick;                            /* ticks run [count] */
@@ -174,12 +178,14 @@ void exec_core_fault(exec_core_t *c, int code, int emcy_code, int node, const ch
 
 /* The limit layer: finite, inside position limits, inside velocity and
  * acceleration limits relative to the previous setpoint, and (when q_meas_rad
- * is not NULL: moving, fresh feedback) the previous setpoint (the last that
- * left) within the joint following bound of the measured position. Returns EXEC_LIMIT_OK, or EXEC_LIMIT_REFUSED /
+ * is not NULL: moving, fresh feedback) the measured position within the joint
+ * following bound of the setpoint it answers: q_cmd_meas_rad, the setpoint
+ * sent with the measurement's SYNC counter, or when that is NULL the previous
+ * setpoint (the last that left). Returns EXEC_LIMIT_OK, or EXEC_LIMIT_REFUSED /
  * EXEC_LIMIT_FOLLOWING with why filled. Exposed for tests; exec_core_tick
  * calls it on every setpoint. */
 int exec_limit_layer(const exec_limits_t *lim, const exec_setpoint_t *prev, const exec_setpoint_t *sp,
-                     const double *q_meas_rad, double dt, char *why, int why_len);
+                     const double *q_meas_rad, const double *q_cmd_meas_rad, double dt, char *why, int why_len);
 
 /* The hold after FAULT / ESTOP (updated by exec_core_tick from the feedback):
  * the caller keeps ticking while it is EXEC_HOLD_RAMPING or

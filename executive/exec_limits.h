@@ -78,6 +78,15 @@
  * (tests/executive/test_core). The fault suite's arm blocked on a joint
  * segment reaches 0.047 rad. */
 #define EXEC_FOLLOWING_BOUND_RAD 0.03     /* [rad] */
+/* The measurement is compared with the setpoint that was sent with its SYNC
+ * counter (the one the arm was following when it was sampled), not with the
+ * last one sent: feedback that arrives k ticks late (a loaded machine, a
+ * late sim) would otherwise add k ticks of motion to the error (k x 2.8 mrad
+ * at 2.8 rad/s and 1 kHz) and fault an arm that follows well. The setpoints
+ * of the last EXEC_SENT_HISTORY ticks are kept for that (a power of two,
+ * above EXEC_FEEDBACK_MAX_MISSING_TICKS: older feedback faults anyway); a
+ * counter not among them is compared with the last setpoint sent. */
+#define EXEC_SENT_HISTORY 64             /* [ticks] */
 
 /* Hold to rest after FAULT / ESTOP: the loop keeps sending hold setpoints
  * (and in lockstep SYNCs, waiting for the sim with the normal feedback

@@ -575,14 +575,18 @@ int run_executive(const run_options_t *opt)
                 io_failed = 1;
             }
             const int64_t woke_ns = can_io_now_ns();
-            /* A sleep a signal ended early is no scheduled wake-up: counted apart. */
-            if (s == 0) hist_add(&g_lat_hist, woke_ns - deadline_ns);
-            else g_sleeps_interrupted++;
-            double lat_us = (double)(woke_ns - deadline_ns) / 1000.0;
-            if (lat_us < ts.lat_min_us) ts.lat_min_us = lat_us;
-            if (lat_us > ts.lat_max_us) ts.lat_max_us = lat_us;
-            ts.lat_sum_us += lat_us;
-            ts.lat_n++;
+            /* A sleep a signal ended early is no scheduled wake-up: counted apart,
+             * in neither the histogram nor the summary line's min/mean/max. */
+            if (s == 0) {
+                hist_add(&g_lat_hist, woke_ns - deadline_ns);
+                double lat_us = (double)(woke_ns - deadline_ns) / 1000.0;
+                if (lat_us < ts.lat_min_us) ts.lat_min_us = lat_us;
+                if (lat_us > ts.lat_max_us) ts.lat_max_us = lat_us;
+                ts.lat_sum_us += lat_us;
+                ts.lat_n++;
+            } else {
+                g_sleeps_interrupted++;
+            }
         } else if (sent_sync) {
             int64_t t0 = can_io_now_ns();
             /* Before the nodes are up a SYNC may go unanswered: send the next one after

@@ -344,31 +344,31 @@ static void test_limit_layer(void)
     prev.qd_rad_s[0] = 2.99;
     sp.q_rad[0] += 3.0 * dt;
     sp.qd_rad_s[0] = 3.0;
-    CHECK(exec_limit_layer(L, &prev, &sp, NULL, dt, why, sizeof why) == 0, "legal refused: %s", why);
+    CHECK(exec_limit_layer(L, &prev, &sp, NULL, NULL, dt, why, sizeof why) == 0, "legal refused: %s", why);
     /* velocity over pi */
     sp = prev;
     prev.qd_rad_s[0] = 3.14;
     sp.q_rad[0] += 3.15 * dt;
-    CHECK(exec_limit_layer(L, &prev, &sp, NULL, dt, why, sizeof why) != 0 && strstr(why, "velocity"), "velocity: %s", why);
+    CHECK(exec_limit_layer(L, &prev, &sp, NULL, NULL, dt, why, sizeof why) != 0 && strstr(why, "velocity"), "velocity: %s", why);
     /* acceleration: a jump from rest to 0.1 rad/s in one tick is 50 rad/s^2 */
     prev.qd_rad_s[0] = 0.0;
     sp = prev;
     sp.q_rad[0] += 0.1 * dt;
-    CHECK(exec_limit_layer(L, &prev, &sp, NULL, dt, why, sizeof why) != 0 && strstr(why, "acceleration"), "accel: %s", why);
+    CHECK(exec_limit_layer(L, &prev, &sp, NULL, NULL, dt, why, sizeof why) != 0 && strstr(why, "acceleration"), "accel: %s", why);
     /* position */
     sp = prev;
     sp.q_rad[2] = M_PI + 1e-9;
     prev.q_rad[2] = sp.q_rad[2];
-    CHECK(exec_limit_layer(L, &prev, &sp, NULL, dt, why, sizeof why) != 0 && strstr(why, "joint 3"), "position: %s", why);
+    CHECK(exec_limit_layer(L, &prev, &sp, NULL, NULL, dt, why, sizeof why) != 0 && strstr(why, "joint 3"), "position: %s", why);
     memcpy(prev.q_rad, HOME, sizeof HOME);
     /* NaN */
     sp = prev;
     sp.q_rad[4] = NAN;
-    CHECK(exec_limit_layer(L, &prev, &sp, NULL, dt, why, sizeof why) != 0 && strstr(why, "not finite"), "nan: %s", why);
+    CHECK(exec_limit_layer(L, &prev, &sp, NULL, NULL, dt, why, sizeof why) != 0 && strstr(why, "not finite"), "nan: %s", why);
     /* gripper */
     sp = prev;
     sp.grip_width_m = 0.2;
-    CHECK(exec_limit_layer(L, &prev, &sp, NULL, dt, why, sizeof why) != 0 && strstr(why, "gripper"), "gripper: %s", why);
+    CHECK(exec_limit_layer(L, &prev, &sp, NULL, NULL, dt, why, sizeof why) != 0 && strstr(why, "gripper"), "gripper: %s", why);
     tap_end();
 
     tap_begin("limit layer: joint following bound (last setpoint vs measured, per joint, both signs), checked last");
@@ -382,36 +382,53 @@ static void test_limit_layer(void)
     sp.qd_rad_s[1] = 2.0;
     memcpy(meas, prev.q_rad, sizeof meas);
     meas[1] = prev.q_rad[1] - 0.999 * b;   /* 1.13 b behind the new setpoint */
-    CHECK(exec_limit_layer(L, &prev, &sp, meas, dt, why, sizeof why) == EXEC_LIMIT_OK, "judged by the new setpoint: %s",
+    CHECK(exec_limit_layer(L, &prev, &sp, meas, NULL, dt, why, sizeof why) == EXEC_LIMIT_OK, "judged by the new setpoint: %s",
           why);
     meas[1] = prev.q_rad[1] - 1.001 * b;
-    CHECK(exec_limit_layer(L, &prev, &sp, meas, dt, why, sizeof why) == EXEC_LIMIT_FOLLOWING &&
+    CHECK(exec_limit_layer(L, &prev, &sp, meas, NULL, dt, why, sizeof why) == EXEC_LIMIT_FOLLOWING &&
               strstr(why, "joint 2 following error") != NULL,
           "moving joint 2 behind by 1.001 bound: %s", why);
     prev.qd_rad_s[1] = 0.0;
     sp = prev;
     memcpy(meas, sp.q_rad, sizeof meas);
-    CHECK(exec_limit_layer(L, &prev, &sp, meas, dt, why, sizeof why) == EXEC_LIMIT_OK, "measured = commanded: %s", why);
+    CHECK(exec_limit_layer(L, &prev, &sp, meas, NULL, dt, why, sizeof why) == EXEC_LIMIT_OK, "measured = commanded: %s", why);
     meas[2] = sp.q_rad[2] + 0.999 * b;
     meas[5] = sp.q_rad[5] - 0.999 * b;
-    CHECK(exec_limit_layer(L, &prev, &sp, meas, dt, why, sizeof why) == EXEC_LIMIT_OK, "within the bound: %s", why);
+    CHECK(exec_limit_layer(L, &prev, &sp, meas, NULL, dt, why, sizeof why) == EXEC_LIMIT_OK, "within the bound: %s", why);
     meas[2] = sp.q_rad[2] + 1.001 * b;
-    CHECK(exec_limit_layer(L, &prev, &sp, meas, dt, why, sizeof why) == EXEC_LIMIT_FOLLOWING &&
+    CHECK(exec_limit_layer(L, &prev, &sp, meas, NULL, dt, why, sizeof why) == EXEC_LIMIT_FOLLOWING &&
               strstr(why, "joint 3 following error") != NULL,
           "measured above by 1.001 bound: %s", why);
     meas[2] = sp.q_rad[2];
     meas[5] = sp.q_rad[5] - 1.001 * b;
-    CHECK(exec_limit_layer(L, &prev, &sp, meas, dt, why, sizeof why) == EXEC_LIMIT_FOLLOWING &&
+    CHECK(exec_limit_layer(L, &prev, &sp, meas, NULL, dt, why, sizeof why) == EXEC_LIMIT_FOLLOWING &&
               strstr(why, "joint 6 following error") != NULL,
           "measured below by 1.001 bound: %s", why);
-    CHECK(exec_limit_layer(L, &prev, &sp, NULL, dt, why, sizeof why) == EXEC_LIMIT_OK, "NULL measurement is checked");
+    CHECK(exec_limit_layer(L, &prev, &sp, NULL, NULL, dt, why, sizeof why) == EXEC_LIMIT_OK, "NULL measurement is checked");
     memcpy(meas, sp.q_rad, sizeof meas);
     meas[0] = NAN;
-    CHECK(exec_limit_layer(L, &prev, &sp, meas, dt, why, sizeof why) == EXEC_LIMIT_FOLLOWING, "NaN measurement passes");
+    CHECK(exec_limit_layer(L, &prev, &sp, meas, NULL, dt, why, sizeof why) == EXEC_LIMIT_FOLLOWING, "NaN measurement passes");
+    /* Late feedback: measured on the setpoint it answers (q_cmd_meas), not on the last that left. */
+    double q_then[UR5E_DOF];
+    memcpy(q_then, sp.q_rad, sizeof q_then);
+    memcpy(meas, sp.q_rad, sizeof meas);
+    prev.q_rad[1] = q_then[1] + 2.0 * b;   /* 2 bounds of motion since the measured tick */
+    sp = prev;
+    CHECK(exec_limit_layer(L, &prev, &sp, meas, q_then, dt, why, sizeof why) == EXEC_LIMIT_OK,
+          "late feedback judged by the setpoint it answers: %s", why);
+    CHECK(exec_limit_layer(L, &prev, &sp, meas, NULL, dt, why, sizeof why) == EXEC_LIMIT_FOLLOWING,
+          "without it, by the last setpoint that left");
+    meas[1] = q_then[1] - 1.001 * b;
+    CHECK(exec_limit_layer(L, &prev, &sp, meas, q_then, dt, why, sizeof why) == EXEC_LIMIT_FOLLOWING &&
+              strstr(why, "joint 2 following error") != NULL,
+          "late feedback 1.001 bound off the setpoint it answers: %s", why);
+    memcpy(prev.q_rad, q_then, sizeof q_then);
+    sp = prev;
+    memcpy(meas, sp.q_rad, sizeof meas);
     /* A setpoint that breaks a limit is refused as such, whatever the measurement. */
     meas[0] = sp.q_rad[0] + 2 * b;
     sp.q_rad[0] += 0.1 * dt;   /* 50 rad/s^2 from rest */
-    CHECK(exec_limit_layer(L, &prev, &sp, meas, dt, why, sizeof why) == EXEC_LIMIT_REFUSED && strstr(why, "acceleration"),
+    CHECK(exec_limit_layer(L, &prev, &sp, meas, NULL, dt, why, sizeof why) == EXEC_LIMIT_REFUSED && strstr(why, "acceleration"),
           "limit before following: %s", why);
     tap_end();
 }
@@ -523,6 +540,111 @@ static void test_blocked_joint_segment(void)
     printf("# blocked joint 1 at %.3f rad: fault at tick %ld (%.3f s, commanded %.4f rad at %.3f rad/s), hold to %.4f "
            "rad, at rest %ld ticks later\n",
            block_at, fault_tick, fault_tick * dt, q_at_fault, v_at_fault[bj], max_after_fault_q, rest_tick - fault_tick);
+    tap_end();
+}
+
+/* ---- late feedback: the following bound against the setpoint it answers -------- */
+
+#define FB_DELAY_MAX 64
+typedef struct {
+    exec_feedback_t fb[FB_DELAY_MAX];   /* the arm's feedback by tick % FB_DELAY_MAX */
+} fb_delay_t;
+
+/* A fast joint move: joint 1 2.4 rad, joint 2 0.6 rad, and back (plan speed: the traj limits). */
+static void build_fast_joint_move(void)
+{
+    plan_begin(&g_plan, HOME, 0.16);
+    double w[2][UR5E_DOF];
+    memcpy(w[0], HOME, sizeof HOME);
+    w[0][0] += 2.4;
+    w[0][1] += 0.6;
+    memcpy(w[1], HOME, sizeof HOME);
+    plan_add_joint(&g_plan, 2, (const double(*)[UR5E_DOF])w);
+}
+
+/* Runs the fast move at rate with servo lag tau and every feedback delay ticks late (fresh when it arrives);
+ * joint bj blocked at block_at (upwards) unless bj < 0. Returns ticks run; *old_max / *new_max: the test's own
+ * following error by the last setpoint sent / by the setpoint the feedback answers (while running), and
+ * *expect_fault the first tick where the second passes the bound (-1: none). */
+static long run_delayed(double rate, double tau, int delay, int bj, double block_at, double *old_max, double *new_max,
+                        long *expect_fault, long *fault_tick)
+{
+    static fb_delay_t line;
+    static double sent[MAX_REC_TICKS][UR5E_DOF];
+    const double dt = 1.0 / rate;
+    wpf_error_t err;
+    exec_setpoint_t sp;
+    exec_feedback_t fb, arm_fb;
+    sim_arm_t arm;
+    *old_max = *new_max = 0;
+    *expect_fault = *fault_tick = -1;
+    if (exec_core_init(&g_core, &g_plan, &g_traj, dt, &err) != 0) return -1;
+    sim_arm_init(&arm, HOME, tau);
+    sim_arm_feedback(&arm, &fb);
+    if (exec_core_ready(&g_core, &fb) != 0 || exec_core_start(&g_core) != 0) return -1;
+    fb.fresh = 0;
+    long t;
+    for (t = 0; t < MAX_REC_TICKS; t++) {
+        if (t >= delay + 1) {
+            fb = line.fb[(t - 1 - delay) % FB_DELAY_MAX];   /* answers SYNC t - 1 - delay */
+        } else {
+            fb.fresh = 0;   /* nothing new yet */
+        }
+        int running = g_core.fsm.state == FSM_RUNNING;
+        if (running && fb.fresh && t >= 1) {
+            double eo = 0, en = 0;
+            for (int j = 0; j < UR5E_DOF; j++) {
+                double o = fabs(sent[t - 1][j] - fb.q_rad[j]), n = fabs(sent[fb.counter][j] - fb.q_rad[j]);
+                if (o > eo) eo = o;
+                if (n > en) en = n;
+            }
+            if (eo > *old_max) *old_max = eo;
+            if (en > *new_max) *new_max = en;
+            if (*expect_fault < 0 && en > EXEC_FOLLOWING_BOUND_RAD) *expect_fault = t;
+        }
+        g_core.counter = (uint16_t)t;
+        exec_core_tick(&g_core, &fb, EXEC_CMD_NONE, &sp);
+        if (*fault_tick < 0 && g_core.fsm.state == FSM_FAULT) *fault_tick = t;
+        memcpy(sent[t], sp.q_rad, sizeof sp.q_rad);
+        sim_arm_step(&arm, &sp, (uint16_t)t, dt, &arm_fb);
+        if (bj >= 0 && arm.q[bj] > block_at) {
+            arm.q[bj] = block_at;
+            arm_fb.q_rad[bj] = block_at;
+        }
+        line.fb[t % FB_DELAY_MAX] = arm_fb;
+        if (fsm_is_terminal(g_core.fsm.state)) break;
+    }
+    return t;
+}
+
+static void test_late_feedback(void)
+{
+    tap_begin("core: feedback 20 ticks late at 1 kHz is judged against the setpoint it answers: a fast joint move that "
+              "the last-sent rule would fault runs to DONE; a blocked joint still faults on the first late tick over "
+              "the bound");
+    build_fast_joint_move();
+    const double rate = 1000, tau = 0.005;
+    const int delay = 20;
+    double old_max, new_max;
+    long expect, fault;
+    long ticks = run_delayed(rate, tau, delay, -1, 0, &old_max, &new_max, &expect, &fault);
+    CHECK(ticks > 0, "set-up failed");
+    CHECK(old_max > EXEC_FOLLOWING_BOUND_RAD, "the case does not need the rule: last-sent error only %.4f rad",
+          old_max);
+    CHECK(g_core.fsm.state == FSM_DONE && g_core.fault_code == EXEC_FAULT_NONE, "ended %s: %s",
+          fsm_state_name(g_core.fsm.state), g_core.fault_text);
+    CHECK(new_max < EXEC_FOLLOWING_BOUND_RAD && fabs(g_core.following_max_rad - new_max) < 1e-12,
+          "following max %.6f (telemetry %.6f) rad", new_max, g_core.following_max_rad);
+    printf("# %d ticks late at %.0f Hz, lag %.0f ms: following error by the last setpoint sent %.4f rad, by the "
+           "setpoint answered %.4f rad (bound %g); %ld ticks\n",
+           delay, rate, tau * 1e3, old_max, new_max, EXEC_FOLLOWING_BOUND_RAD, ticks);
+    /* Blocked: joint 1 cannot pass 1.0 rad on its way to 2.4. */
+    run_delayed(rate, tau, delay, 0, HOME[0] + 1.0, &old_max, &new_max, &expect, &fault);
+    CHECK(expect > 0, "the test's own arithmetic finds no late tick over the bound");
+    CHECK(g_core.fault_code == EXEC_FAULT_TRACKING_ERROR && strstr(g_core.fault_text, "joint 1 following error"),
+          "fault %d: %s", g_core.fault_code, g_core.fault_text);
+    CHECK(fault == expect, "fault at tick %ld, expected %ld", fault, expect);
+    printf("# blocked at %.2f rad with feedback %d ticks late: fault at tick %ld\n", HOME[0] + 1.0, delay, fault);
     tap_end();
 }
 
@@ -704,6 +826,7 @@ int main(void)
     test_singular_line_refused();
     test_limit_layer();
     test_blocked_joint_segment();
+    test_late_feedback();
     test_hold_to_rest();
     test_recorder();
     return tap_done();

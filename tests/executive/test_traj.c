@@ -369,7 +369,7 @@ static void test_speed_scale(double rate_hz)
         next = prev;
         next.q_rad[0] += prev.qd_rad_s[0] * dt;
         char why[160] = "";
-        CHECK(exec_limit_layer(&g_core.limits, &prev, &next, NULL, dt, why, (int)sizeof why) == EXEC_LIMIT_OK,
+        CHECK(exec_limit_layer(&g_core.limits, &prev, &next, NULL, NULL, dt, why, (int)sizeof why) == EXEC_LIMIT_OK,
               "F = %g: limit layer refused 0.9 x the full joint velocity: %s", F, why);
     }
     /* 1/F as long (ticks round up: within two ticks). */
