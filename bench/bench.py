@@ -23,6 +23,7 @@ import shlex
 import shutil
 import signal
 import socket
+import statistics
 import sqlite3
 import statistics
 import subprocess
@@ -932,8 +933,11 @@ def exec_rate(cfg, plan, rate, shim_use, cyc, pname, peer):
                          "missed": lj["missed_deadlines"], "ticks": lj["ticks"],
                          "final_state_json": lj["final_state"], "rt_active_json": lj["rt_active"]})
             ticks = w["n"]
+            rep_hist = {}
             for b, c in w["hist"]:
                 ex_hist[int(round(b))] = ex_hist.get(int(round(b)), 0) + c
+                rep_hist[int(round(b))] = rep_hist.get(int(round(b)), 0) + c
+            info["p99_us"] = hist_pct_clamped(rep_hist, 0.99, w["overflow"], EXEC_LAT_BOUND_US, w["min"], w["max"])
             if w["n"]:
                 ex["min"] = w["min"] if ex["min"] is None else min(ex["min"], w["min"])
                 ex["max"] = w["max"] if ex["max"] is None else max(ex["max"], w["max"])
@@ -969,6 +973,9 @@ def exec_rate(cfg, plan, rate, shim_use, cyc, pname, peer):
                 cy.setdefault("errors", []).append("exit %s: %s" % (res["rc"], res["err"][-300:]))
             merge_cyclictest(cy, cy_hist, c)
             cy["expected"] += ticks
+            # Its pair: this replay and the cyclictest run right after it.
+            info["cyclictest_after_p99_us"] = hist_pct_clamped(c["hist"], 0.99, c["overflows"] or 0, EXEC_LAT_BOUND_US,
+                                                               c["min"], c["max"])
             log("cyclictest %d Hz, %d loops: max %s us (load %s)" % (rate, ticks, c["max"], cy["loads"][-1]))
         elif ticks == 0:
             break   # a replay that ran no loop: a set-up failure, do not repeat it
@@ -1013,6 +1020,11 @@ def exec_rate(cfg, plan, rate, shim_use, cyc, pname, peer):
         cb = r["cyclictest_beside"]
         r["ratio_p99_beside"] = e["p99"] / cb["p99"] if e["p99"] is not None and cb["p99"] else None
         r["ratio_max_beside"] = e["max"] / cb["max"] if e["max"] is not None and cb["max"] else None
+        # Each replay and the cyclictest run right after it: one ratio per pair (less drift than pooled).
+        pairs = [i["p99_us"] / i["cyclictest_after_p99_us"] for i in ex["replays"]
+                 if i.get("p99_us") and i.get("cyclictest_after_p99_us")]
+        r["ratio_p99_pairs"] = pairs
+        r["ratio_p99_pair_median"] = statistics.median(pairs) if pairs else None
     r["peer"] = pname
     return r
 
@@ -1507,8 +1519,10 @@ def exec_report(E, B=None):
         simprio = ("SCHED_FIFO %d (below the executive's 80, so that the stand-in for the hardware is not "
                    "descheduled for tens of ms on this shared machine: at SCHED_OTHER, 1 kHz replays under load "
                    "faulted after 50 ticks without feedback)" % E["sim_fifo"] if E.get("sim_fifo") else "SCHED_OTHER")
-        stop = ("each replay stopped after %g s by SIGINT to the executive (quick run: its FAULT path)" %
-                E["stop_after_s"] if E.get("stop_after_s") else
+        stop = ("each replay stopped after %g s by SIGINT to the executive (its FAULT path), until at least %g s "
+                "of ticks per rate and peer: chunks, so that the executive and the cyclictest run after each "
+                "chunk sample the same minutes of this machine, whose cyclictest p99 drifts by x3 within minutes" % (
+                    E["stop_after_s"], E["seconds"]) if E.get("stop_after_s") else
                 "whole replays of the plan until at least %g s of ticks per rate (so more than that: the wake-ups "
                 "column)" % E["seconds"])
         md += ["Run %s. **What is measured**: the real executive, `build/bin/executive --realtime-priority try "
@@ -1582,14 +1596,18 @@ def exec_report(E, B=None):
             states = {}
             for i in r.get("replays", []):
                 states[i.get("final_state") or "?"] = states.get(i.get("final_state") or "?", 0) + 1
-            rr.append([rate + " Hz", peer_label, r.get("ratio_p99"), r.get("ratio_max"), r.get("ratio_p99_beside"),
+            pr_ = r.get("ratio_p99_pairs") or []
+            rr.append([rate + " Hz", peer_label, r.get("ratio_p99"),
+                       "%s (%d pairs, %s-%s)" % (fmt(r["ratio_p99_pair_median"]), len(pr_), fmt(min(pr_)), fmt(max(pr_)))
+                       if pr_ else "-", r.get("ratio_max"), r.get("ratio_p99_beside"),
                        r.get("ratio_max_beside"),
                        "-" if r.get("allocations") is None else "%d (frees %d)" % (r["allocations"], r["frees"]),
                        "%s / %s / %s" % tuple((al.get(k) or {}).get("allocs", "-") for k in (
                            "before_first_sleep", "after_last_sleep", "other_threads_after_first_sleep")),
                        ", ".join("%d %s" % (n, st) for st, n in sorted(states.items())),
                        "yes" if r["rt_active"] else "NO"])
-        md.append(md_table(["rate", "peer", "p99 ratio exec/cyclictest after", "max ratio after", "p99 ratio beside",
+        md.append(md_table(["rate", "peer", "p99 ratio exec/cyclictest after", "median of the pairs' p99 ratios "
+                            "(range)", "max ratio after", "p99 ratio beside",
                             "max ratio beside", "heap allocations in the loop",
                             "set-up / exit / other threads", "replays", "SCHED_FIFO + mlockall"], rr))
         bad = ["%s Hz replay %d against the %s: %s (largest wake-up latency of that replay %s us)" % (
@@ -1697,14 +1715,17 @@ def exec_report(E, B=None):
         r1s = (E.get("rates_servo") or {}).get("1000", {})
         if r1s.get("ratio_p99") is not None:
             table.append(("real executive p99 / cyclictest p99 at 1 kHz, against servo_peer (no physics on the "
-                          "machine)", "%.2f (%s / %s us)" % (
-                              r1s["ratio_p99"], fmt_lat(r1s["executive"], "p99"), fmt_lat(r1s["cyclictest"], "p99")),
+                          "machine)", "%.2f (%s / %s us)%s" % (
+                              r1s["ratio_p99"], fmt_lat(r1s["executive"], "p99"), fmt_lat(r1s["cyclictest"], "p99"),
+                              "; pairs' median %.2f" % r1s["ratio_p99_pair_median"]
+                              if r1s.get("ratio_p99_pair_median") is not None else ""),
                           "<= 1.5", r1s["ratio_p99"] <= TARGETS["exec_p99_ratio"]))
         r1 = E["rates"].get("1000", {})
         if r1.get("ratio_p99") is not None:
-            table.append(("real executive p99 / cyclictest p99 at 1 kHz, against the sim", "%.2f (%s / %s us)" % (
-                r1["ratio_p99"], fmt_lat(r1["executive"], "p99"), fmt_lat(r1["cyclictest"], "p99")), "<= 1.5",
-                r1["ratio_p99"] <= TARGETS["exec_p99_ratio"]))
+            table.append(("real executive p99 / cyclictest p99 at 1 kHz, against the sim", "%.2f (%s / %s us)%s" % (
+                r1["ratio_p99"], fmt_lat(r1["executive"], "p99"), fmt_lat(r1["cyclictest"], "p99"),
+                "; pairs' median %.2f" % r1["ratio_p99_pair_median"] if r1.get("ratio_p99_pair_median") is not None
+                else ""), "<= 1.5", r1["ratio_p99"] <= TARGETS["exec_p99_ratio"]))
         if r1.get("ratio_p99_beside") is not None:
             table.append(("real executive p99 / cyclictest p99 beside the sim replays at 1 kHz", "%.2f (%s / %s us)" % (
                 r1["ratio_p99_beside"], fmt_lat(r1["executive"], "p99"), fmt_lat(r1["cyclictest_beside"], "p99")),
@@ -2084,14 +2105,21 @@ def main():
     cfg.time_limit = float(env("BENCH_TIME_LIMIT") or (5 if q else 10))
     cfg.exec_seconds = float(env("BENCH_EXEC_SECONDS") or (4 if q else 60))
     # The loop: real-time replays of a formation plan (planned here, --seed 1) by
-    # the real executive against the real sim until BENCH_EXEC_SECONDS of ticks,
-    # each followed by cyclictest for as many loops. Quick runs stop each replay
-    # (SIGINT to the executive) after BENCH_EXEC_STOP_AFTER s; full runs replay
-    # whole plans.
+    # the real executive against the real sim (and against servo_peer) until
+    # BENCH_EXEC_SECONDS of ticks, each followed by cyclictest for as many
+    # loops. Each replay is stopped (SIGINT to the executive) after
+    # BENCH_EXEC_STOP_AFTER s: quick runs just after BENCH_EXEC_SECONDS, full
+    # runs after a chunk (below).
     cfg.exec_scene = os.path.abspath(env("BENCH_EXEC_SCENE") or os.path.join(REPO, "scenes", "formation3.yaml"))
     cfg.exec_loop_plan = os.path.abspath(env("BENCH_EXEC_LOOP_PLAN")) if env("BENCH_EXEC_LOOP_PLAN") else None
-    cfg.exec_stop_after = float(env("BENCH_EXEC_STOP_AFTER") or (cfg.exec_seconds + 1.5 if q else 0))
-    cfg.exec_max_replays = int(env("BENCH_EXEC_MAX_REPLAYS") or 6)
+    # Full runs alternate in chunks of BENCH_EXEC_CHUNK_S (default 10 s; 0: whole
+    # replays of the plan): on this shared machine a cyclictest window's p99
+    # drifts by x3 within minutes, and with whole replays (~48 s at 1 kHz)
+    # the executive and its baseline sample different minutes.
+    chunk = float(env("BENCH_EXEC_CHUNK_S") or 10) if not q else 0
+    cfg.exec_stop_after = float(env("BENCH_EXEC_STOP_AFTER") or (cfg.exec_seconds + 1.5 if q else chunk))
+    cfg.exec_max_replays = int(env("BENCH_EXEC_MAX_REPLAYS") or (
+        math.ceil(cfg.exec_seconds / max(cfg.exec_stop_after - 1.0, 1.0)) + 2 if cfg.exec_stop_after else 6))
     cfg.exec_replay_cap_s = int(env("BENCH_EXEC_REPLAY_CAP_S") or 600)
     # The executive and cyclictest on one CPU, the sim on another, the sim at
     # SCHED_FIFO below the executive (BENCH_EXEC_CPU=none: no pinning; BENCH_SIM_FIFO=0: the sim at SCHED_OTHER).

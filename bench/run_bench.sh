@@ -3,7 +3,8 @@
 # Environment: BENCH_QUICK=1, BENCH_ONLY="planner exec sim e2e", BENCH_OUT=DIR,
 # BENCH_SEEDS, BENCH_FORMATIONS, BENCH_TIME_LIMIT, BENCH_EXEC_SECONDS,
 # BENCH_EXEC_SCENE (loop replays, default scenes/formation3.yaml), BENCH_EXEC_LOOP_PLAN (instead of
-# planning it), BENCH_EXEC_STOP_AFTER (s per replay; quick default), BENCH_EXEC_MAX_REPLAYS,
+# planning it), BENCH_EXEC_CHUNK_S (full runs: replays stopped after this, default 10; 0 = whole plans),
+# BENCH_EXEC_STOP_AFTER (s per replay; overrides the chunk), BENCH_EXEC_MAX_REPLAYS,
 # BENCH_EXEC_CPU (CPU of executive + cyclictest, default 1; none), BENCH_SIM_FIFO (default 70; 0 = off),
 # BENCH_SIM_SECONDS, BENCH_TICKS, BENCH_CALLGRIND_TICKS,
 # BENCH_EXEC_PLAN (exec_bench ticks), BENCH_VM=0 (no VM runs), BUILD (default build),

@@ -320,6 +320,13 @@ def run_all(build, scratch, out):
             check(c.get("samples") == n_sum,
                   "cyclictest %s Hz (%s): as many loops as the executive's wake-ups" % (rate, who),
                   "%s vs %s" % (c.get("samples"), n_sum))
+            # One p99 ratio per replay and the cyclictest run after it; their median within their range.
+            pairs = r.get("ratio_p99_pairs") or []
+            check(len(pairs) == len(r["replays"]) and all(
+                abs(q - i["p99_us"] / i["cyclictest_after_p99_us"]) < 1e-12 for q, i in zip(pairs, r["replays"])) and
+                min(pairs) <= r["ratio_p99_pair_median"] <= max(pairs),
+                "exec %s Hz (%s): one p99 ratio per replay and its cyclictest, median among them" % (rate, who),
+                "%s / %s" % (pairs, r.get("ratio_p99_pair_median")))
             # Beside each replay: started after it, stopped (SIGINT) when the executive wrote its latency file.
             b = r.get("cyclictest_beside") or {}
             bn = sum(n for _, n in r.get("hist_cyclictest_beside", []))
