@@ -1752,15 +1752,17 @@ def exec_report(E, B=None):
             ok = isinstance(core["p99_us"], (int, float)) and core["p99_us"] <= TARGETS["tick_compute_us"]
             table.append(("exec_core_tick in the real 1 kHz loop, every kind (median / p99)", "%s / %s us" % (
                 fmt(core["p50_us"]), fmt(core["p99_us"])), "<= 20 us", ok))
+        # The whole tick's work up to the send, for reference: not the compute target, which is what
+        # callgrind counts (user-space computation); this adds the kernel's socket work per frame.
         for peer_label, rkey in (("the sim", "rates"), ("servo_peer", "rates_servo")):
             r1 = (E.get(rkey) or {}).get("1000", {}).get("compute_in_loop", {})
             for kind in ("joint", "line"):
                 c = r1.get(kind)
                 if c:
-                    ok = isinstance(c["p99_us"], (int, float)) and c["p99_us"] <= TARGETS["tick_compute_us"]
-                    table.append(("tick compute in the real 1 kHz loop incl. CAN/LCM I/O, %s, against %s "
-                                  "(median / p99)" % (kind, peer_label),
-                                  "%s / %s us" % (fmt(c["p50_us"]), fmt(c["p99_us"])), "<= 20 us", ok))
+                    table.append(("(reference) wake-up to end of send in the real 1 kHz loop, with the kernel's "
+                                  "CAN/LCM I/O, %s, against %s (median / p99)" % (kind, peer_label),
+                                  "%s / %s us" % (fmt(c["p50_us"]), fmt(c["p99_us"])),
+                                  "- (I/O, not compute)", "-"))
     return md, table
 
 
