@@ -2066,6 +2066,7 @@ def report_md(cfg, sections, before_map, before_dates):
            "make bench                      # full: 5 formations x 20 seeds x 2, 60 s at 500 Hz and 1 kHz, ...",
            "make bench BENCH_QUICK=1        # quick",
            "make bench BENCH_ONLY=exec      # one section (planner, exec, sim, e2e); RESULTS.md keeps the others",
+           "make bench BENCH_ONLY=exec BENCH_EXEC_CHUNK_S=0   # section 2 with whole replays instead of 10 s chunks",
            "# single pieces:",
            "build/bin/planner scenes/formation1.yaml -o /tmp/p.wpf --seed 1 --time-limit %g --algorithm paper"
            % cfg.time_limit,
@@ -2074,6 +2075,9 @@ def report_md(cfg, sections, before_map, before_dates):
            "--exec-cpu 1 --sim-cpu 0 --sim-fifo 70 --out /tmp/rt --exec-arg=--latency-out "
            "--exec-arg=/tmp/rt/latency.json --exec-env LD_PRELOAD=$PWD/build/bench/alloc_count.so "
            "--exec-env ALLOC_COUNT_OUT=/tmp/rt/alloc.json",
+           "python3 tools/dev/replay_local.py scenes/formation3.yaml /tmp/f3.wpf --realtime --rate 1000 --lcm-netns "
+           "--exec-cpu 1 --sim-cpu 0 --sim-fifo 70 --stop-after 10 --peer build/bench/servo_peer --out /tmp/sp "
+           "--exec-arg=--latency-out --exec-arg=/tmp/sp/latency.json   # against servo_peer, one 10 s chunk",
            "cyclictest -t 1 -p 80 --policy=fifo -m -q -i 1000 -l 50000 -h 20000 -a 1",
            "cyclictest -t 1 -p 90 --policy=fifo -m -q -i 997 -h 20000 -a 1   # beside a replay, stopped by SIGINT",
            "build/bench/link_cost --ticks 4000 --loop-cpu 1 --peer-cpu 0",
