@@ -68,47 +68,15 @@ def loadavg():
 def run(cmd, timeout=None, env=None, cwd=REPO):
     """Runs cmd; returns dict(rc, out, err, wall_s, cpu_s, maxrss_mb, load_before, load_after).
     rc is -signal when killed by a signal, 124 on timeout."""
-    lb = loadavg()
-    t0 = time.monotonic()
-    with tempfile.TemporaryFile() as fo, tempfile.TemporaryFile() as fe:
-        try:
-            p = subprocess.Popen(cmd, stdout=fo, stderr=fe, env=env, cwd=cwd, start_new_session=True)
-        except OSError as e:
-            return {"rc": 126, "out": "", "err": "bench: cannot run %s: %s" % (cmd[0], e), "wall_s": 0.0,
-                    "cpu_s": None, "maxrss_mb": None, "load_before": lb, "load_after": loadavg()}
-        rc = None
-        deadline = None if timeout is None else t0 + timeout
-        ru = None
-        while True:
-            pid, status, ru = os.wait4(p.pid, os.WNOHANG)
-            if pid == p.pid:
-                rc = os.waitstatus_to_exitcode(status)
-                p.returncode = rc
-                break
-            if deadline is not None and time.monotonic() > deadline:
-                os.killpg(p.pid, 9)
-                _, status, ru = os.wait4(p.pid, 0)
-                p.returncode = 124
-                rc = 124
-                break
-            time.sleep(0.01)
-        wall = time.monotonic() - t0
-        fo.seek(0)
-        fe.seek(0)
-        out = fo.read().decode(errors="replace")
-        err = fe.read().decode(errors="replace")
-    return {"rc": rc, "out": out, "err": err, "wall_s": wall,
-            "cpu_s": (ru.ru_utime + ru.ru_stime) if ru else None,
-            "maxrss_mb": (ru.ru_maxrss / 1024.0) if ru else None,
-            "load_before": lb, "load_after": loadavg()}
+    return run_with_beside(cmd, None, None, 0.0, timeout=timeout, env=env, cwd=cwd)[0]
 
 
 def run_with_beside(cmd, beside, stop_when, delay_s, timeout=None, env=None, cwd=REPO):
     """Runs cmd as run() does and, delay_s after its start, beside (a program
-    that runs until SIGINT, e.g. cyclictest without -l); beside is sent
-    SIGINT as soon as stop_when() is true or cmd has ended. Returns (res of
-    cmd as run() gives it, dict(rc, out, err, wall_s, load_before) of beside,
-    or None when it never started)."""
+    that runs until SIGINT, e.g. cyclictest without -l; None: nothing beside);
+    beside is sent SIGINT as soon as stop_when() is true or cmd has ended.
+    Returns (res of cmd as run() gives it, dict(rc, out, err, wall_s,
+    load_before) of beside, or None when it never started)."""
     lb = loadavg()
     t0 = time.monotonic()
     bres = None
@@ -139,7 +107,7 @@ def run_with_beside(cmd, beside, stop_when, delay_s, timeout=None, env=None, cwd
                 p.returncode = rc
                 break
             now = time.monotonic()
-            if q is None and now - t0 >= delay_s:
+            if q is None and beside is not None and now - t0 >= delay_s:
                 qlb = loadavg()
                 tq = now
                 try:

@@ -73,18 +73,17 @@ class Link:
         got, end = {}, time.monotonic() + timeout_s
         while time.monotonic() < end and not all(k in got for k in (
                 "ARM_FB_POS_A", "ARM_FB_POS_B", "ARM_FB_POS_C", "GRIP_FB")):
-            for name, sig in self.recv_all(0.02):
-                if name.startswith("HB_") or name.startswith("EMCY_"):
-                    self.pending.append((name, sig))
-                else:
-                    got[name] = sig
-        # VEL/EFF follow the per-tick frames in the same answer.
-        for name, sig in self.recv_all(0.005):
+            self.sort_in(self.recv_all(0.02), got)
+        self.sort_in(self.recv_all(0.005), got)   # VEL/EFF follow the per-tick frames in the same answer
+        return got
+
+    def sort_in(self, frames, got):
+        """Heartbeats and emergencies to self.pending (read by the checks of node state), the rest into got."""
+        for name, sig in frames:
             if name.startswith("HB_") or name.startswith("EMCY_"):
                 self.pending.append((name, sig))
             else:
                 got[name] = sig
-        return got
 
     def setpoint(self, q, n, width=None):
         self.send("ARM_SP_A", J1_pos_cmd=q[0], J2_pos_cmd=q[1], counter=n)
