@@ -26,7 +26,8 @@
  *    pure rotation REACHED.
  *  - Each SYNC n is answered with ARM_FB_POS_A/B/C and GRIP_FB, counter n;
  *    VEL/EFF when n crosses a 40 ms boundary of ticks (efforts 0).
- *  - Exits 0 when the executive closes an fd: link or on SIGINT/SIGTERM.
+ *  - Exits 0 when the executive closes an fd: link (seen on a read, or as
+ *    EPIPE/ECONNRESET on a write) or on SIGINT/SIGTERM.
  *
  * No heap; every syscall checked and reported with its context. */
 #include <errno.h>
@@ -86,6 +87,7 @@ typedef struct {
     int64_t rx_frames, tx_frames;        /* counts */
     int aux_every;                       /* SYNCs per VEL/EFF period */
     double dt_s;                         /* one tick [s] */
+    int link_gone;                       /* 1: a write found the executive gone (EPIPE/ECONNRESET) */
 } peer_t;
 
 static int64_t now_ns(void)
@@ -99,6 +101,11 @@ static int64_t now_ns(void)
 static int send_frame(int fd, const char *spec, const struct can_frame *f, peer_t *p)
 {
     ssize_t n = write(fd, f, CAN_MTU);
+    if (n < 0 && (errno == EPIPE || errno == ECONNRESET)) {
+        /* the executive closed the link after its last tick: the normal end, as in the sim */
+        p->link_gone = 1;
+        return -1;
+    }
     if (n != (ssize_t)CAN_MTU) {
         if (n < 0) fprintf(stderr, "servo_peer: %s: write 0x%03x: %s\n", spec, (unsigned)f->can_id, strerror(errno));
         else fprintf(stderr, "servo_peer: %s: write 0x%03x: %zd of %zu bytes\n", spec, (unsigned)f->can_id, n,
@@ -377,6 +384,10 @@ int main(int argc, char **argv)
                 break;
             }
         }
+    }
+    if (rc != 0 && p.link_gone) {   /* only a write to a closed link sets it */
+        rc = 0;
+        closed = 1;
     }
     if (close(link.fd) != 0) {
         fprintf(stderr, "servo_peer: %s: close: %s\n", spec, strerror(errno));
