@@ -42,7 +42,7 @@ CXXFLAGS_BASE := $(WARN) $(OPT)
 
 objs = $(patsubst %,$(OBJ)/%.o,$(1))
 
-.PHONY: all deps ensure-deps test test-run demo demo-run clean install bench validate hil
+.PHONY: all deps ensure-deps test test-run demo demo-run clean install bench validate hil spy
 .DEFAULT_GOAL := all
 
 BINS      :=
@@ -89,6 +89,10 @@ deps:
 ensure-deps:
 	@bash scripts/deps.sh
 
+# Every entry point a user types first (test, demo, hil, validate, bench,
+# spy) runs the deps step and then its -run twin in a sub-make: the
+# pkg-config flags are read when make parses the files, so they must be
+# read again after a fresh machine got its packages.
 test: ensure-deps
 	@$(MAKE) --no-print-directory test-run
 
@@ -98,7 +102,8 @@ test-run: $(BINS) $(TEST_DEPS)
 demo: ensure-deps
 	@$(MAKE) --no-print-directory demo-run
 
-demo-run: $(BINS)
+# The replay boots the vcan VM: its kernel and initramfs come with it.
+demo-run: $(BINS) vm-assets
 	@bash scripts/demo.sh
 
 install: $(BINS)

@@ -67,10 +67,13 @@ BENCH_TOOLS := $(BENCH_BIN)/exec_bench $(BENCH_BIN)/sim_bench $(BENCH_BIN)/ompl_
                $(BENCH_BIN)/servo_peer
 BENCH_PROGS := $(filter $(BIN)/planner $(BIN)/executive $(BIN)/sim,$(BINS))
 
-.PHONY: bench bench-tools
+.PHONY: bench bench-run bench-tools
 bench-tools: $(BENCH_TOOLS) $(BENCH_PROGS)
 
-# The venv (matplotlib) comes from tools/venv.sh (tools/requirements.txt).
-bench: ensure-deps bench-tools
+# The venv (matplotlib) comes from tools/venv.sh (tools/requirements.txt);
+# section 4 replays over vcan in the VM, whose assets vm-assets builds.
+bench: ensure-deps
+	@$(MAKE) --no-print-directory bench-run
+bench-run: bench-tools vm-assets
 	bash tools/venv.sh
 	BUILD=$(BUILD) BENCH_QUICK=$(BENCH_QUICK) BENCH_ONLY="$(BENCH_ONLY)" bash bench/run_bench.sh

@@ -9,7 +9,7 @@ VM_DIR_MK    := $(BUILD)/vm
 VM_ASSETS    := $(VM_DIR_MK)/vmlinux $(VM_DIR_MK)/base.cpio $(VM_DIR_MK)/kernel.env
 VM_STAMP     := $(VM_DIR_MK)/.stamp
 
-.PHONY: vm-setup vm-assets hil
+.PHONY: vm-setup vm-assets hil hil-run
 
 # Always asks setup.sh (cheap when cached: it checks the .deb, busybox, init
 # and itself).
@@ -22,7 +22,10 @@ $(VM_STAMP): tools/vm/setup.sh tools/vm/init
 	@mkdir -p $(dir $@) && touch $@
 vm-assets: $(VM_STAMP)
 
-hil: $(filter $(BIN)/sim $(BIN)/executive,$(BINS)) vm-assets
+# With no SCENE and PLAN, hil.sh plans and replays formation 1 (it says so).
+hil: ensure-deps
+	@$(MAKE) --no-print-directory hil-run
+hil-run: $(filter $(BIN)/sim $(BIN)/executive $(BIN)/planner,$(BINS)) vm-assets
 	SCENE="$(SCENE)" PLAN="$(PLAN)" bash tools/vm/hil.sh
 -include tools/viz.mk
 -include tools/canfault/module.mk

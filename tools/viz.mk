@@ -52,9 +52,11 @@ ifneq ($(wildcard planner/task.cpp),)
 VIZ_DEPS += $(VIZ_GRAPH_DUMP)
 endif
 
-.PHONY: viz spy
+.PHONY: viz spy spy-run
 viz: $(VIZ_DEPS)
 
-spy: $(LCM_JAR)
+spy: ensure-deps
+	@$(MAKE) --no-print-directory spy-run
+spy-run: $(LCM_JAR)
 	bash tools/viz/spy.sh --url '$(SPY_URL)' $(if $(SPY_LOG),--log '$(SPY_LOG)')
 

@@ -17,5 +17,8 @@ TESTS += tests/hil/test_hil_formation3.sh
 TEST_DEPS += $(HIL_PLANGEN) $(BIN)/sim $(BIN)/executive $(BIN)/planner $(PLAN_CHECK) vm-assets
 
 # make validate: all five formations planned, checked and replayed (long).
-validate: $(BIN)/planner $(BIN)/plan_check $(BIN)/sim $(BIN)/executive vm-assets
+.PHONY: validate-run
+validate: ensure-deps
+	@$(MAKE) --no-print-directory validate-run
+validate-run: $(BIN)/planner $(BIN)/plan_check $(BIN)/sim $(BIN)/executive vm-assets
 	@bash scripts/validate.sh

@@ -13,4 +13,6 @@ $(VMTEST_LCM_RT): $(call objs,tests/vm/lcm_roundtrip.c)
 	$(CC) $^ -o $@ $(call pc_libs,lcm) $(LDSAN)
 
 TESTS     += tests/vm/test_vcan_vm.sh
-TEST_DEPS += $(VMTEST_CAN_STREAM) $(VMTEST_LCM_RT) vm-assets
+# tools/vm/hil.sh with stand-ins: inputs and output from anywhere, the default replay
+TESTS     += tests/vm/test_hil_inputs.sh
+TEST_DEPS += $(VMTEST_CAN_STREAM) $(VMTEST_LCM_RT) $(BIN)/planner vm-assets

@@ -7,11 +7,16 @@
 # programs by tests/hil and `make validate`.
 #
 # Environment (all optional except SCENE and PLAN):
-#   SCENE, PLAN         scene file and plan file (paths inside the repository)
+#   SCENE, PLAN         scene file and plan file, anywhere: files outside the
+#                       repository (the only tree the VM sees) are copied into
+#                       OUT/inputs/ first. With neither set: scenes/formation1.yaml,
+#                       planned with --seed 1 into build/hil/default/ (said so).
 #   HIL_MODE            lockstep (default) | realtime
 #   HIL_RATE            executive loop rate in Hz (--rate), default: executive's
 #   HIL_OUT             output directory (default build/hil/<scene>-<plan>-<mode>)
-#                       gets sim.log, executive.log, report.json, status
+#                       gets sim.log, executive.log, report.json, status; one
+#                       outside the repository is filled through a staging
+#                       folder under build/hil/ and copied out at the end
 #   HIL_SIM_ARGS        extra arguments for the sim
 #   HIL_EXEC_ARGS       extra arguments for the executive
 #   HIL_SIM_STARTUP_S   seconds the sim gets before the executive starts (default 2)
@@ -42,27 +47,54 @@ die() { echo "hil: error: $*" >&2; exit 2; }
 
 if [ "${1:-}" != --inside ]; then
   # ---- host side: validate, then run ourselves inside the harness ----------
+  user_dir=$(pwd -P)   # relative SCENE, PLAN and HIL_OUT are the caller's
   cd "$repo" || die "cannot cd to $repo"
-  [ -n "${SCENE:-}" ] || die "SCENE is not set (make hil SCENE=scenes/X PLAN=Y)"
-  [ -n "${PLAN:-}" ] || die "PLAN is not set (make hil SCENE=scenes/X PLAN=Y)"
-  [ -f "$SCENE" ] || die "SCENE=$SCENE: no such file"
-  [ -f "$PLAN" ] || die "PLAN=$PLAN: no such file"
   case "${HIL_MODE:=lockstep}" in lockstep|realtime) ;; *) die "HIL_MODE=$HIL_MODE: expected lockstep or realtime" ;; esac
   bin=${BUILD:-build}/bin   # the Makefile exports BUILD (build-san under SAN=1)
+  abs() { case "$1" in /*) echo "$1" ;; *) echo "$user_dir/$1" ;; esac; }
+  abs_in() { case "$1" in /*) echo "$1" ;; *) [ -e "$user_dir/$1" ] && echo "$user_dir/$1" || echo "$repo/$1" ;; esac; }
+  if [ -z "${SCENE:-}" ] && [ -z "${PLAN:-}" ]; then
+    SCENE=$repo/scenes/formation1.yaml PLAN=$repo/build/hil/default/formation1-seed1.wpf
+    [ -x "$bin/planner" ] || die "$bin/planner not built (make)"
+    mkdir -p "$(dirname "$PLAN")" || die "cannot create $(dirname "$PLAN")"
+    echo "hil: no SCENE and PLAN given: replaying scenes/formation1.yaml, planned with --seed 1 into ${PLAN#"$repo"/}"
+    "$bin/planner" "$SCENE" -o "$PLAN" --seed 1 || die "planning the default scene failed"
+  fi
+  [ -n "${SCENE:-}" ] || die "SCENE is not set (make hil SCENE=X PLAN=Y, or neither for formation 1)"
+  [ -n "${PLAN:-}" ] || die "PLAN is not set (make hil SCENE=X PLAN=Y, or neither for formation 1)"
+  SCENE=$(abs_in "$SCENE"); PLAN=$(abs_in "$PLAN")
+  [ -f "$SCENE" ] || die "SCENE=$SCENE: no such file"
+  [ -f "$PLAN" ] || die "PLAN=$PLAN: no such file"
   if [ -z "${HIL_SIM_CMD:-}" ]; then [ -x "$bin/sim" ] || die "$bin/sim not built (make)"; fi
   if [ -z "${HIL_EXEC_CMD:-}" ]; then [ -x "$bin/executive" ] || die "$bin/executive not built (make)"; fi
-  # Paths must be valid inside the VM too: the repo is shared at its own path.
-  abs() { (cd "$(dirname "$1")" && echo "$(pwd -P)/$(basename "$1")"); }
-  SCENE=$(abs "$SCENE"); PLAN=$(abs "$PLAN")
-  case "$SCENE:$PLAN" in "$repo"/*:"$repo"/*) ;; *) die "SCENE and PLAN must be inside $repo (the tree shared with the VM)" ;; esac
-  out=${HIL_OUT:-build/hil/$(basename "${SCENE%.*}")-$(basename "${PLAN%.*}")-$HIL_MODE}
-  mkdir -p "$out" || die "cannot create $out"
-  out=$(cd "$out" && pwd -P)
+  name=$(basename "${SCENE%.*}")-$(basename "${PLAN%.*}")-$HIL_MODE
+  # The VM sees the repository only (shared at its own path): an output
+  # folder elsewhere is filled through a staging folder and copied out.
+  final_out=$(abs "${HIL_OUT:-$repo/build/hil/$name}")
+  mkdir -p "$final_out" || die "cannot create $final_out"
+  final_out=$(cd "$final_out" && pwd -P)
+  case "$final_out/" in "$repo"/*) out=$final_out ;; *) out=$repo/build/hil/staged-$name ;; esac
+  rm -rf "$out/inputs"; mkdir -p "$out" || die "cannot create $out"
   rm -f "$out/status" "$out/report.json"
+  stage_in() {   # KIND FILE: a file outside the repository is copied into OUT/inputs/
+    local real; real=$(cd "$(dirname "$2")" && pwd -P)/$(basename "$2")
+    case "$real" in "$repo"/*) echo "$real"; return ;; esac
+    mkdir -p "$out/inputs" && cp "$2" "$out/inputs/$1-$(basename "$2")" || die "cannot copy $2 into $out/inputs"
+    echo "hil: $2 is outside $repo (the tree shared with the VM): replaying a copy in $out/inputs" >&2
+    echo "$out/inputs/$1-$(basename "$2")"
+  }
+  SCENE=$(stage_in scene "$SCENE") || exit 2; PLAN=$(stage_in plan "$PLAN") || exit 2
   export SCENE PLAN HIL_MODE HIL_OUT="$out" BUILD=${BUILD:-build}
   export VM_TIMEOUT=${VM_TIMEOUT:-900} VM_MEM=${VM_MEM:-1024}
   if [ "$HIL_MODE" = realtime ] && [ -z "${VM_ICOUNT+x}" ]; then export VM_ICOUNT=0 VM_SMP=1; fi
-  VM_PASS_ENV="${VM_PASS_ENV:-} SCENE PLAN BUILD" exec "$here/run.sh" -- bash "$here/hil.sh" --inside
+  VM_PASS_ENV="${VM_PASS_ENV:-} SCENE PLAN BUILD" "$here/run.sh" -- bash "$here/hil.sh" --inside
+  rc=$?
+  if [ "$out" != "$final_out" ]; then
+    cp -a "$out"/. "$final_out"/ || die "cannot copy the results from $out to $final_out"
+    rm -rf "$out"
+    echo "hil: results copied to $final_out"
+  fi
+  exit "$rc"
 fi
 
 # ---- inside the harness: vcan0 is up, LCM has its local route ---------------
