@@ -39,6 +39,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include "can/can_link.h"
@@ -80,6 +81,7 @@ typedef struct {
     int grip_closing;                    /* 1: the latched move closes the fingers */
     uint16_t last_sync;                  /* counter of the last SYNC */
     int64_t syncs;                       /* SYNCs answered */
+    int64_t syncs_unanswered;            /* SYNCs read after a write found the link closed */
     int64_t last_exec_hb_ns;             /* when the executive's heartbeat was last seen, 0: never */
     int64_t next_hb_ns;                  /* our next heartbeat is due [CLOCK_MONOTONIC ns] */
     uint8_t hb_seq;                      /* heartbeat sequence number */
@@ -87,7 +89,7 @@ typedef struct {
     int64_t rx_frames, tx_frames;        /* counts */
     int aux_every;                       /* SYNCs per VEL/EFF period */
     double dt_s;                         /* one tick [s] */
-    int link_gone;                       /* 1: a write found the executive gone (EPIPE/ECONNRESET) */
+    int link_gone;                       /* 1: a write found the executive gone: read on, write no more */
 } peer_t;
 
 static int64_t now_ns(void)
@@ -100,9 +102,11 @@ static int64_t now_ns(void)
 /* Write one frame; 0 or -1 with the reason printed. */
 static int send_frame(int fd, const char *spec, const struct can_frame *f, peer_t *p)
 {
+    if (p->link_gone) return -1;
     ssize_t n = write(fd, f, CAN_MTU);
     if (n < 0 && (errno == EPIPE || errno == ECONNRESET)) {
-        /* the executive closed the link after its last tick: the normal end, as in the sim */
+        /* The executive closes the link right after its last SYNC: the normal
+         * end (as in the sim). What it sent before is still read, to the end of file. */
         p->link_gone = 1;
         return -1;
     }
@@ -158,7 +162,7 @@ static double approach(double x, double target, double step)
 }
 
 /* SYNC n: latch, move, answer. */
-static int on_sync(int fd, const char *spec, peer_t *p, uint16_t n)
+static int answer_sync(int fd, const char *spec, peer_t *p, uint16_t n)
 {
     p->last_sync = n;
     memcpy(p->q_prev_rad, p->q_rad, sizeof p->q_rad);
@@ -200,6 +204,17 @@ static int on_sync(int fd, const char *spec, peer_t *p, uint16_t n)
             return -1;
     }
     return 0;
+}
+
+/* A SYNC that finds the link closed is counted, not an error. */
+static int on_sync(int fd, const char *spec, peer_t *p, uint16_t n)
+{
+    int rc = answer_sync(fd, spec, p, n);
+    if (rc != 0 && p->link_gone) {
+        p->syncs_unanswered++;
+        return 0;
+    }
+    return rc;
 }
 
 static int node_addressed(uint8_t id)
@@ -307,6 +322,10 @@ int main(int argc, char **argv)
     p.aux_every = (int)lround(rate_hz / UR5E_CAN_AUX_RATE_HZ);
     if (p.aux_every < 1) p.aux_every = 1;
 
+    /* As a servo controller (and the executive) does: no page fault once the
+     * loop runs, so a busy disk cannot stall an answer for tens of ms. */
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+        fprintf(stderr, "servo_peer: warning: mlockall(MCL_CURRENT | MCL_FUTURE): %s\n", strerror(errno));
     char why[CAN_LINK_WHY_BYTES];
     can_link_t link;
     if (can_link_open(spec, NULL, &link, why, sizeof why) != 0) {
@@ -335,7 +354,7 @@ int main(int argc, char **argv)
     while (!g_stop && !closed && rc == 0) {
         int64_t t = now_ns();
         if (t >= p.next_hb_ns) {
-            if (send_heartbeats(link.fd, spec, &p) != 0) {
+            if (send_heartbeats(link.fd, spec, &p) != 0 && !p.link_gone) {
                 rc = 1;
                 break;
             }
@@ -344,7 +363,8 @@ int main(int argc, char **argv)
         }
         if (p.last_exec_hb_ns && t - p.last_exec_hb_ns > exec_lost_ns && p.state == UR5E_CAN_STATE_OPERATIONAL) {
             p.state = UR5E_CAN_STATE_HOLD;
-            if (send_emcy(link.fd, spec, &p, UR5E_CAN_EMCY_HEARTBEAT_LOSS, UR5E_CAN_NODE_EXECUTIVE) != 0) {
+            if (send_emcy(link.fd, spec, &p, UR5E_CAN_EMCY_HEARTBEAT_LOSS, UR5E_CAN_NODE_EXECUTIVE) != 0 &&
+                !p.link_gone) {
                 rc = 1;
                 break;
             }
@@ -379,24 +399,21 @@ int main(int argc, char **argv)
                 if (p.rx_rejected < UINT16_MAX) p.rx_rejected++;
                 continue;
             }
-            if (on_frame(link.fd, spec, &p, &frame, t_rx) != 0) {
+            if (on_frame(link.fd, spec, &p, &frame, t_rx) != 0 && !p.link_gone) {
                 rc = 1;
                 break;
             }
         }
-    }
-    if (rc != 0 && p.link_gone) {   /* only a write to a closed link sets it */
-        rc = 0;
-        closed = 1;
     }
     if (close(link.fd) != 0) {
         fprintf(stderr, "servo_peer: %s: close: %s\n", spec, strerror(errno));
         rc = 1;
     }
     if (!quiet)
-        printf("servo_peer: %s; %lld SYNCs answered, %lld frames in (%u rejected), %lld out, state %u\n",
+        printf("servo_peer: %s; %lld SYNCs answered, %lld after the link closed, %lld frames in (%u rejected), "
+               "%lld out, state %u\n",
                closed ? "link closed by the executive" : g_stop ? "stopped by signal" : "stopped on an error",
-               (long long)p.syncs, (long long)p.rx_frames, (unsigned)p.rx_rejected, (long long)p.tx_frames,
+               (long long)p.syncs, (long long)p.syncs_unanswered, (long long)p.rx_frames, (unsigned)p.rx_rejected, (long long)p.tx_frames,
                (unsigned)p.state);
     return rc;
 }

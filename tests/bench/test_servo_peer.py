@@ -223,8 +223,9 @@ def protocol(peer, plan, db):
     except subprocess.TimeoutExpired:
         p.kill()
         out, err = p.communicate()
-    m = re.search(r"link closed by the executive; (\d+) SYNCs answered, \d+ frames in \((\d+) rejected\)", out)
-    check(p.returncode == 0 and m and int(m.group(1)) == n + 1 and m.group(2) == "0",
+    m = re.search(r"link closed by the executive; (\d+) SYNCs answered, (\d+) after the link closed, \d+ frames in "
+                  r"\((\d+) rejected\)", out)
+    check(p.returncode == 0 and m and int(m.group(1)) == n + 1 and m.group(2) == "0" and m.group(3) == "0",
           "servo_peer: exit 0 when the link closes, every SYNC counted, nothing rejected",
           "exit %s: %s %s (sent %d SYNCs)" % (p.returncode, out.strip(), err.strip(), n + 1))
 
@@ -262,10 +263,15 @@ def executive_lockstep(build, plan, scratch):
           "executive lockstep against servo_peer: DONE", "exit %d: %s" % (r.returncode, (elog + r.stderr)[-400:]))
     check("does not report a stall" not in elog and "pick" in open(plan).read(),
           "executive: the pick sees the gripper's stall", elog[-300:])
-    pm = re.search(r"(\d+) SYNCs answered, \d+ frames in \((\d+) rejected\)", plog)
-    tx = re.search(r"CAN rx (\d+) \(rejected (\d+)", elog)
-    check(m and pm and int(pm.group(1)) >= int(m.group(2)) and pm.group(2) == "0" and tx and tx.group(2) == "0",
-          "servo_peer answered every SYNC of the executive, no frame rejected on either side",
+    # The executive closes the link right after its last SYNC, so the answer
+    # to that one may find the link closed: every SYNC is read, and all but
+    # at most that last one answered.
+    pm = re.search(r"(\d+) SYNCs answered, (\d+) after the link closed, (\d+) frames in \((\d+) rejected\)", plog)
+    tx = re.search(r"CAN rx (\d+) \(rejected (\d+)\D.* tx (\d+)", elog)
+    check(m and pm and tx and int(pm.group(1)) + int(pm.group(2)) == int(m.group(2)) and int(pm.group(2)) <= 1 and
+          int(pm.group(3)) == int(tx.group(3)) and pm.group(4) == "0" and tx.group(2) == "0",
+          "servo_peer read every frame and SYNC of the executive and answered all but at most the last, "
+          "no frame rejected on either side",
           "%s | %s" % (plog.strip(), elog[-200:]))
 
 
