@@ -618,7 +618,10 @@ def parse_cyclictest(out):
             mx = int(line.split()[3])
         elif line.startswith("# Histogram Overflows:"):
             overflows = int(line.split()[3])
-    return {"hist": hist, "min": mn, "max": mx, "total": total, "overflows": overflows}
+    # "# Total:" sums the histogram's bins only: the loops run are that plus
+    # the overflows (latencies past the last bin).
+    cycles = None if total is None else total + (overflows or 0)
+    return {"hist": hist, "min": mn, "max": mx, "total": total, "overflows": overflows, "cycles": cycles}
 
 
 def hist_pct_clamped(hist, q, overflow, bound, mn, mx):
@@ -858,7 +861,7 @@ def merge_cyclictest(acc, hist, c):
     if c["min"] is not None:
         acc["min"] = c["min"] if acc["min"] is None else min(acc["min"], c["min"])
         acc["max"] = c["max"] if acc["max"] is None else max(acc["max"], c["max"])
-    acc["n"] += c["total"] or 0
+    acc["n"] += c["cycles"] or 0
     acc["overflows"] += c["overflows"] or 0
 
 
@@ -890,7 +893,7 @@ def exec_rate(cfg, plan, rate, shim_use, cyc, pname, peer):
             if c["total"] is None:
                 cyb.setdefault("errors", []).append("exit %s, no summary: %s" % (bres["rc"], bres["err"][-300:]))
             merge_cyclictest(cyb, cyb_hist, c)
-            info["cyclictest_beside_samples"] = c["total"]
+            info["cyclictest_beside_samples"] = c["cycles"]
             info["cyclictest_beside_max_us"] = c["max"]
         ex["loads"].append(info["load"])
         ticks = 0

@@ -72,6 +72,14 @@ def parser_unit():
                              "load_before": [1, 1, 1], "load_after": [1, 1, 1]}, None)
     check(r["status"] == "Crash" and not r["solved"] and r["stages_done"] == 1,
           "planner parser: a run killed by a signal is a crash, not a solution", str(r))
+    # cyclictest -h 3 output in its print_hist() layout: "# Total:" sums the
+    # bins only, so 7 loops with 2 past the last bin print Total 5, Overflows 2.
+    out = ("# Histogram\n000000 000000\n000001 000004\n000002 000001\n# Total: 000000005\n"
+           "# Min Latencies: 00001\n# Avg Latencies: 00002\n# Max Latencies: 00009\n"
+           "# Histogram Overflows: 00002\n")
+    c = bench.parse_cyclictest(out)
+    check(c["hist"] == {1: 4, 2: 1} and c["overflows"] == 2 and c["cycles"] == sum(c["hist"].values()) + 2,
+          "cyclictest parser: the loops run are the bins' total plus the overflows", str(c))
 
 
 def check_latency_json(j, name, rate):
