@@ -6,13 +6,13 @@
 // line per stage and a summary. --stats-json FILE: the summary's counters and
 // the wall time per category (profile.hpp) as JSON, written when planning ran
 // (exit 0 or 3), via a temporary file and rename.
-#include "assembly_planner.hpp"
-#include "baseline.hpp"
-#include "plan_output.hpp"
-#include "profile.hpp"
-#include "stage_world.hpp"
-#include "task.hpp"
-#include "task_detail.hpp"
+#include "motion/assembly_planner.hpp"
+#include "motion/baseline.hpp"
+#include "motion/plan_output.hpp"
+#include "motion/profile.hpp"
+#include "motion/stage_world.hpp"
+#include "task/task.hpp"
+#include "task/task_detail.hpp"
 
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>

@@ -48,7 +48,7 @@ $(VIZ_GRAPH_DUMP): $(call objs,$(VIZ_GRAPH_SRCS)) $(LIB_PLANTASK) $(LIB_SCENE) $
 	$(CXX) $(LDSAN) -o $@ $^ $(call pc_libs,ccd yaml-cpp) -lm
 
 VIZ_DEPS := $(VIZ_PY_GEN_STAMP) $(VIZ_LIBKIN_SO) $(VIZ_VENV_STAMP) $(LCM_JAR)
-ifneq ($(wildcard planner/task.cpp),)
+ifneq ($(wildcard planner/task/task.cpp),)
 VIZ_DEPS += $(VIZ_GRAPH_DUMP)
 endif
 

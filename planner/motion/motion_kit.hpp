@@ -8,7 +8,7 @@
 #include "arm.hpp"
 #include "moment.hpp"
 #include "motion.hpp"
-#include "task.hpp"
+#include "task/task.hpp"
 
 #include <ompl/util/RandomNumbers.h>
 

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "motion.hpp"
-#include "task.hpp"
+#include "task/task.hpp"
 #include "wpf/wpf_writer.hpp"
 
 #include <string>

@@ -14,8 +14,8 @@
 #pragma once
 
 #include "moment.hpp"
-#include "robot_model.hpp"
-#include "task.hpp"
+#include "task/robot_model.hpp"
+#include "task/task.hpp"
 
 #include <vector>
 

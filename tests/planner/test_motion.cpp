@@ -7,9 +7,9 @@
 //     every joint and line step is collision-free when re-checked at a finer
 //     resolution than the planner's;
 //   - a stage whose place is out of reach fails fast, naming piece and stage.
-#include "assembly_planner.hpp"
-#include "baseline.hpp"
-#include "stage_world.hpp"
+#include "motion/assembly_planner.hpp"
+#include "motion/baseline.hpp"
+#include "motion/stage_world.hpp"
 
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/goals/GoalState.h>

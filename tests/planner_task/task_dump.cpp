@@ -1,6 +1,6 @@
 // Development aid: print the task layer's result for a scene file.
 //   task_dump SCENE [SEED] [norot]
-#include "planner/task_detail.hpp"
+#include "planner/task/task_detail.hpp"
 
 #include <chrono>
 #include <cstdio>

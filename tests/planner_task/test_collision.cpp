@@ -1,6 +1,6 @@
 // Collision module against analytic answers and against an independent
 // separating-axis test (boxes) and brute-force segment distance (capsules).
-#include "planner/collision.hpp"
+#include "planner/task/collision.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -1,6 +1,6 @@
 // Robot collision model: placement of the gripper boxes relative to FK,
 // held-piece handling, self-collision and environment checks.
-#include "planner/robot_model.hpp"
+#include "planner/task/robot_model.hpp"
 
 #include <chrono>
 #include <cmath>

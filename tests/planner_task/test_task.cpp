@@ -3,7 +3,7 @@
 // re-grasping scenes (one built by hand here, the bundled formations with
 // their `# requires-regrasp:` marks), sequence choice validated by the scene
 // loader, determinism.
-#include "planner/task_detail.hpp"
+#include "planner/task/task_detail.hpp"
 
 extern "C" {
 #include "soma/soma.h"

@@ -9,7 +9,7 @@
 // and the stages with their feasible grasp counts.
 // Exit 0, 2 bad input (scene error on stderr), 3 the task layer found no way.
 // Written to FILE.tmp and renamed.
-#include "planner/task_detail.hpp"
+#include "planner/task/task_detail.hpp"
 
 #include <cerrno>
 #include <cstdio>
