@@ -107,6 +107,7 @@ private:
     bool reach_node(Node *t, const Moment &m, const ompl::base::PlannerTerminationCondition &ptc,
                     long budget);
     const std::vector<std::pair<int, Q>> &bias_targets(int s);
+    int most_associated(int s, const std::vector<char> &usable, size_t &ci, double &cd);
     bool grasp_part(int s, StagePlan &sp, const ompl::base::PlannerTerminationCondition &ptc);
     bool move_part(int s, StagePlan &sp, const ompl::base::PlannerTerminationCondition &ptc);
     void report(int s, double t0);

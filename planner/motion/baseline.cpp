@@ -152,6 +152,97 @@ bool BaselinePlanner::query(const Q &a, const std::vector<Q> &goals, const Momen
     return !path.empty();
 }
 
+// The grasp phase of stage s from cur: the first grasp with a path, approach
+// lines and a lift.
+bool BaselinePlanner::grasp_stage(int s, const Q &cur, const ob::PlannerTerminationCondition &ptc, double budget_s,
+                                  StagePlan &sp) {
+    const std::vector<char> &usable = kit_.usable(s);
+    const auto &goals = kit_.pregrasp_goals(s, cur);
+    // Grasps in order of their nearest pre-grasp configuration.
+    std::map<int, std::vector<Q>> by_fg;
+    std::map<int, double> near;
+    for (const auto &g : goals) {
+        by_fg[g.first].push_back(g.second);
+        const double d = q_dist(cur, g.second);
+        if (!near.count(g.first) || d < near[g.first]) near[g.first] = d;
+    }
+    std::vector<int> order;
+    for (const auto &kv : by_fg) order.push_back(kv.first);
+    std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return near[x] < near[y]; });
+    bool grasped = false;
+    for (int fg : order) {
+        if (ptc) break;
+        if (!usable[fg]) continue;
+        const Moment m = kit_.reach(s, fg);
+        std::vector<Q> path, to_pre, to_grasp, lift;
+        std::string why;
+        if (!query(cur, by_fg[fg], m, ptc, budget_s, path)) {
+            if (kit_.params().verbose) std::fprintf(stderr, "  baseline grasp %d: no path\n", fg);
+            continue;
+        }
+        // The same approach segments as the paper planner: standoff ->
+        // pre-grasp -> grasp (the first is empty when the goal was the pre-grasp).
+        if (!kit_.line(path.back(), kit_.pregrasp_pose(s, fg), m, to_pre, &why) ||
+            !kit_.line(to_pre.back(), kit_.stage(s).feasible[fg].T_world_tcp_pick, m, to_grasp, &why)) {
+            if (kit_.params().verbose) std::fprintf(stderr, "  baseline grasp %d: approach: %s\n", fg, why.c_str());
+            continue;
+        }
+        Eigen::Isometry3d T_lift;
+        if (!kit_.plan_lift(s, fg, to_grasp.back(), lift, T_lift, &why)) {
+            if (kit_.params().verbose) std::fprintf(stderr, "  baseline grasp %d: lift: %s\n", fg, why.c_str());
+            continue;
+        }
+        sp.fg = fg;
+        sp.to_pick = path;
+        sp.to_pre = to_pre;
+        sp.to_grasp = to_grasp;
+        sp.lift = lift;
+        sp.T_lift = T_lift;
+        grasped = true;
+        break;
+    }
+    if (!grasped) {
+        failure_ = stage_name(s) + (ptc ? ": time limit reached while grasping" : ": no grasp could be reached");
+        return false;
+    }
+    return true;
+}
+
+// The place phase of stage s from the lift: place directions drawn with the
+// RNG, the first with an insertion, a retreat and a path to its pre-target.
+bool BaselinePlanner::place_stage(int s, const ob::PlannerTerminationCondition &ptc, double budget_s, StagePlan &sp) {
+    const StageGrasp &g = kit_.stage(s).feasible[sp.fg];
+    const Moment mc = kit_.carry(s, sp.fg, g.pad_rotation_rad);
+    std::vector<Eigen::Vector3d> w = kit_.directions(s, sp.fg);
+    bool placed = false;
+    while (!w.empty() && !ptc) {
+        const int ai = MotionKit::pick_direction(w, rng_);
+        const Eigen::Vector3d a = w[ai];
+        w.erase(w.begin() + ai);
+        Q q_pre;
+        std::vector<Q> insertion, lower, retreat, path;
+        Eigen::Isometry3d T_retreat;
+        if (!kit_.plan_insertion(s, sp.fg, a, sp.lift.back(), q_pre, insertion, lower)) continue;
+        if (!kit_.plan_retreat(s, sp.fg, a, lower.empty() ? insertion.back() : lower.back(), retreat, T_retreat, nullptr)) continue;
+        if (!query(sp.lift.back(), {q_pre}, mc, ptc, budget_s, path)) continue;
+        sp.a = a;
+        sp.to_place = path;
+        sp.insertion = insertion;
+        sp.lower = lower;
+        sp.T_insert = kit_.insert_pose(s, sp.fg, a);
+        sp.retreat = retreat;
+        sp.T_retreat = T_retreat;
+        placed = true;
+        break;
+    }
+    if (!placed) {
+        failure_ = stage_name(s) + (ptc ? ": time limit reached while moving the piece to its target"
+                                        : ": no place direction could be reached");
+        return false;
+    }
+    return true;
+}
+
 bool BaselinePlanner::solve(const Q &home, const ob::PlannerTerminationCondition &ptc) {
     const auto t0 = std::chrono::steady_clock::now();
     steps_.clear();
@@ -163,84 +254,7 @@ bool BaselinePlanner::solve(const Q &home, const ob::PlannerTerminationCondition
         StagePlan sp;
         sp.stage = s;
         sp.start = cur;
-        const std::vector<char> &usable = kit_.usable(s);
-        const auto &goals = kit_.pregrasp_goals(s, cur);
-        // Grasps in order of their nearest pre-grasp configuration.
-        std::map<int, std::vector<Q>> by_fg;
-        std::map<int, double> near;
-        for (const auto &g : goals) {
-            by_fg[g.first].push_back(g.second);
-            const double d = q_dist(cur, g.second);
-            if (!near.count(g.first) || d < near[g.first]) near[g.first] = d;
-        }
-        std::vector<int> order;
-        for (const auto &kv : by_fg) order.push_back(kv.first);
-        std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return near[x] < near[y]; });
-        bool grasped = false;
-        for (int fg : order) {
-            if (ptc) break;
-            if (!usable[fg]) continue;
-            const Moment m = kit_.reach(s, fg);
-            std::vector<Q> path, to_pre, to_grasp, lift;
-            std::string why;
-            if (!query(cur, by_fg[fg], m, ptc, budget_s, path)) {
-                if (kit_.params().verbose) std::fprintf(stderr, "  baseline grasp %d: no path\n", fg);
-                continue;
-            }
-            // The same approach segments as the paper planner: standoff ->
-            // pre-grasp -> grasp (the first is empty when the goal was the pre-grasp).
-            if (!kit_.line(path.back(), kit_.pregrasp_pose(s, fg), m, to_pre, &why) ||
-                !kit_.line(to_pre.back(), kit_.stage(s).feasible[fg].T_world_tcp_pick, m, to_grasp, &why)) {
-                if (kit_.params().verbose) std::fprintf(stderr, "  baseline grasp %d: approach: %s\n", fg, why.c_str());
-                continue;
-            }
-            Eigen::Isometry3d T_lift;
-            if (!kit_.plan_lift(s, fg, to_grasp.back(), lift, T_lift, &why)) {
-                if (kit_.params().verbose) std::fprintf(stderr, "  baseline grasp %d: lift: %s\n", fg, why.c_str());
-                continue;
-            }
-            sp.fg = fg;
-            sp.to_pick = path;
-            sp.to_pre = to_pre;
-            sp.to_grasp = to_grasp;
-            sp.lift = lift;
-            sp.T_lift = T_lift;
-            grasped = true;
-            break;
-        }
-        if (!grasped) {
-            failure_ = stage_name(s) + (ptc ? ": time limit reached while grasping" : ": no grasp could be reached");
-            return false;
-        }
-        const StageGrasp &g = kit_.stage(s).feasible[sp.fg];
-        const Moment mc = kit_.carry(s, sp.fg, g.pad_rotation_rad);
-        std::vector<Eigen::Vector3d> w = kit_.directions(s, sp.fg);
-        bool placed = false;
-        while (!w.empty() && !ptc) {
-            const int ai = MotionKit::pick_direction(w, rng_);
-            const Eigen::Vector3d a = w[ai];
-            w.erase(w.begin() + ai);
-            Q q_pre;
-            std::vector<Q> insertion, lower, retreat, path;
-            Eigen::Isometry3d T_retreat;
-            if (!kit_.plan_insertion(s, sp.fg, a, sp.lift.back(), q_pre, insertion, lower)) continue;
-            if (!kit_.plan_retreat(s, sp.fg, a, lower.empty() ? insertion.back() : lower.back(), retreat, T_retreat, nullptr)) continue;
-            if (!query(sp.lift.back(), {q_pre}, mc, ptc, budget_s, path)) continue;
-            sp.a = a;
-            sp.to_place = path;
-            sp.insertion = insertion;
-            sp.lower = lower;
-            sp.T_insert = kit_.insert_pose(s, sp.fg, a);
-            sp.retreat = retreat;
-            sp.T_retreat = T_retreat;
-            placed = true;
-            break;
-        }
-        if (!placed) {
-            failure_ = stage_name(s) + (ptc ? ": time limit reached while moving the piece to its target"
-                                            : ": no place direction could be reached");
-            return false;
-        }
+        if (!grasp_stage(s, cur, ptc, budget_s, sp) || !place_stage(s, ptc, budget_s, sp)) return false;
         plans.push_back(sp);
         cur = sp.retreat.back();
         if (on_stage) {

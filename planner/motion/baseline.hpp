@@ -32,6 +32,9 @@ private:
     // checked at moment m. path excludes a.
     bool query(const Q &a, const std::vector<Q> &goals, const Moment &m,
                const ompl::base::PlannerTerminationCondition &ptc, double budget_s, std::vector<Q> &path);
+    bool grasp_stage(int s, const Q &cur, const ompl::base::PlannerTerminationCondition &ptc, double budget_s,
+                     StagePlan &sp);
+    bool place_stage(int s, const ompl::base::PlannerTerminationCondition &ptc, double budget_s, StagePlan &sp);
     std::string stage_name(int s) const;
 
     ompl::base::StateSpacePtr space_;

@@ -3,7 +3,8 @@
 # Its sources include the task layer as "task/...", hence -Iplanner. Users link
 #   $(LIB_PLANMOTION) $(LIB_PLANTASK) $(LIB_SCENE) $(LIB_KIN) $(call pc_libs,ompl ccd yaml-cpp)
 PLANNER_MOTION_SRCS := planner/motion/arm.cpp planner/motion/motion_kit.cpp planner/motion/stage_world.cpp \
-                       planner/motion/assembly_planner.cpp planner/motion/baseline.cpp \
+                       planner/motion/assembly_planner.cpp planner/motion/assembly_tree.cpp \
+                       planner/motion/baseline.cpp \
                        planner/motion/plan_output.cpp planner/motion/profile.cpp
 LIB_PLANMOTION      := $(LIBDIR)/libplanmotion.a
 
