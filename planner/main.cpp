@@ -1,11 +1,14 @@
 // planner: scene file in, plan file out.
 //   build/bin/planner SCENE -o PLAN [--seed N] [--time-limit S]
 //                     [--algorithm paper|baseline] [--verbose] [--stats-json FILE]
+//                     [--dump-task FILE]
 // Exit 0 planned, 2 bad input (the reason on stderr), 3 no plan within the
 // limit (the piece and stage that failed on stderr). Progress on stderr: one
 // line per stage and a summary. --stats-json FILE: the summary's counters and
 // the wall time per category (profile.hpp) as JSON, written when planning ran
-// (exit 0 or 3), via a temporary file and rename.
+// (exit 0 or 3), via a temporary file and rename. --dump-task FILE: the task
+// layer's result as JSON (task/task_json.hpp) once the task is built, the
+// same way; without -o the planner stops there.
 #include "motion/assembly_planner.hpp"
 #include "motion/baseline.hpp"
 #include "motion/plan_output.hpp"
@@ -13,6 +16,7 @@
 #include "motion/stage_world.hpp"
 #include "task/task.hpp"
 #include "task/task_detail.hpp"
+#include "task/task_json.hpp"
 
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
@@ -26,6 +30,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
+#include <memory>
 #include <string>
 
 #include <unistd.h>
@@ -41,7 +47,8 @@ constexpr int kExitNoPlan = 3;
 void usage(FILE *f) {
     std::fprintf(f,
                  "usage: planner SCENE -o PLAN [--seed N] [--time-limit S] [--algorithm paper|baseline] "
-                 "[--verbose] [--stats-json FILE]\n");
+                 "[--verbose] [--stats-json FILE] [--dump-task FILE]\n"
+                 "       planner SCENE --dump-task FILE [--seed N]\n");
 }
 
 bool parse_u64(const char *s, uint64_t &out) {
@@ -231,12 +238,17 @@ static std::string reach_error(const scene::Scene &sc, const plan::TaskOptions &
     return "";
 }
 
-int main(int argc, char **argv) {
-    std::string scene_path, out_path, algorithm = "paper";
+namespace {
+
+struct Options {
+    std::string scene_path, out_path, algorithm = "paper", stats_path, dump_path;
     uint64_t seed = 1;
     double time_limit_s = 60.0;
     bool verbose = false;
-    std::string stats_path;
+};
+
+// -1: go on; else the exit code.
+int parse_args(int argc, char **argv, Options &o) {
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto value = [&](const char *what) -> const char * {
@@ -248,34 +260,35 @@ int main(int argc, char **argv) {
             return argv[++i];
         };
         if (a == "-o") {
-            out_path = value("-o");
+            o.out_path = value("-o");
         } else if (a == "--seed") {
             const char *v = value("--seed");
-            if (!parse_u64(v, seed) || seed > 0xffffffffULL) {
+            if (!parse_u64(v, o.seed) || o.seed > 0xffffffffULL) {
                 std::fprintf(stderr, "planner: --seed: '%s' is not an integer 0..4294967295\n", v);
                 return kExitBadInput;
             }
         } else if (a == "--time-limit") {
             const char *v = value("--time-limit");
-            if (!parse_pos_double(v, time_limit_s)) {
+            if (!parse_pos_double(v, o.time_limit_s)) {
                 std::fprintf(stderr, "planner: --time-limit: '%s' is not a positive number of seconds\n", v);
                 return kExitBadInput;
             }
         } else if (a == "--algorithm") {
-            algorithm = value("--algorithm");
-            if (algorithm != "paper" && algorithm != "baseline") {
+            o.algorithm = value("--algorithm");
+            if (o.algorithm != "paper" && o.algorithm != "baseline") {
                 std::fprintf(stderr, "planner: --algorithm: '%s' is neither 'paper' nor 'baseline'\n",
-                             algorithm.c_str());
+                             o.algorithm.c_str());
                 return kExitBadInput;
             }
-        } else if (a == "--stats-json") {
-            stats_path = value("--stats-json");
-            if (stats_path.empty()) {
-                std::fprintf(stderr, "planner: --stats-json: empty file name\n");
+        } else if (a == "--stats-json" || a == "--dump-task") {
+            std::string &path = a == "--stats-json" ? o.stats_path : o.dump_path;
+            path = value(a.c_str());
+            if (path.empty()) {
+                std::fprintf(stderr, "planner: %s: empty file name\n", a.c_str());
                 return kExitBadInput;
             }
         } else if (a == "--verbose") {
-            verbose = true;
+            o.verbose = true;
         } else if (a == "-h" || a == "--help") {
             usage(stdout);
             return kExitOk;
@@ -283,66 +296,56 @@ int main(int argc, char **argv) {
             std::fprintf(stderr, "planner: unknown option '%s'\n", a.c_str());
             usage(stderr);
             return kExitBadInput;
-        } else if (scene_path.empty()) {
-            scene_path = a;
+        } else if (o.scene_path.empty()) {
+            o.scene_path = a;
         } else {
             std::fprintf(stderr, "planner: unexpected argument '%s'\n", a.c_str());
             usage(stderr);
             return kExitBadInput;
         }
     }
-    if (scene_path.empty() || out_path.empty()) {
-        std::fprintf(stderr, "planner: %s\n", scene_path.empty() ? "no SCENE given" : "no -o PLAN given");
+    if (o.scene_path.empty() || (o.out_path.empty() && o.dump_path.empty())) {
+        std::fprintf(stderr, "planner: %s\n", o.scene_path.empty() ? "no SCENE given" : "no -o PLAN given");
         usage(stderr);
         return kExitBadInput;
     }
+    return -1;
+}
 
-    // Every random choice goes through OMPL's RNG, seeded before any RNG
-    // exists (OMPL rejects seed 0, so the seed is offset by one).
-    ompl::RNG::setSeed((std::uint_fast32_t)(seed + 1));
-    ompl::msg::setLogLevel(verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_WARN);
-    // The time accounting runs only for --stats-json (a plain run pays one
-    // branch per timed call); it never feeds back into a choice.
-    if (!stats_path.empty()) plan::prof::start();
-    const auto t_start = std::chrono::steady_clock::now();
-    auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
-
-    scene::Scene sc;
-    try {
-        sc = scene::load(scene_path);
-    } catch (const scene::SceneError &e) {
-        std::fprintf(stderr, "planner: %s\n", e.what());
-        return kExitBadInput;
-    } catch (const std::exception &e) {
-        std::fprintf(stderr, "planner: %s: %s\n", scene_path.c_str(), e.what());
-        return kExitBadInput;
+// text to path through path.tmp.PID and a rename.
+bool write_text_atomic(const std::string &path, const std::string &text, const char *what) {
+    const std::string tmp = path + ".tmp." + std::to_string((long)getpid());
+    FILE *fp = std::fopen(tmp.c_str(), "w");
+    if (!fp) {
+        std::fprintf(stderr, "planner: %s: %s: %s\n", what, tmp.c_str(), std::strerror(errno));
+        return false;
     }
-
-    plan::TaskOptions topt;
-    topt.seed = seed;
-    plan::AssemblyTask task;
-    {
-        plan::prof::Scope timed(plan::prof::Task);
-        plan::Q home_q;
-        for (int j = 0; j < UR5E_DOF; ++j) home_q[j] = sc.home[j];
-        const std::string bad = reach_error(sc, topt, plan::Arm(sc.robot_base, sc.gripper), home_q);
-        if (!bad.empty()) {
-            std::fprintf(stderr, "planner: %s\n", bad.c_str());
-            return kExitBadInput;
-        }
-        try {
-            task = plan::build_task(sc, topt);
-        } catch (const plan::TaskError &e) {
-            std::fprintf(stderr, "planner: no plan: %s\n", e.what());
-            return kExitNoPlan;
-        }
+    const bool wrote = std::fwrite(text.data(), 1, text.size(), fp) == text.size();
+    const bool closed = std::fclose(fp) == 0;
+    if (!wrote || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
+        std::fprintf(stderr, "planner: %s: writing %s: %s\n", what, path.c_str(), std::strerror(errno));
+        std::remove(tmp.c_str());
+        return false;
     }
-    const double t_task = elapsed();
+    return true;
+}
 
-    // Joint space with the joint limits. Sampling uses a narrower box (see
-    // JointBoxSampler): +-pi for the +-2 pi joints (every orientation once;
-    // IK may still return the 2 pi equivalents, which the space accepts), the
-    // shoulder in [-pi, 0] so that the upper arm points up from the table.
+// The task graph for tools (--dump-task). Its collision checks are not the
+// run's: the counters are put back, so the summary and --stats-json say the
+// same with and without it.
+bool dump_task(const std::string &path, const scene::Scene &sc, const plan::TaskOptions &topt,
+               const plan::AssemblyTask &task) {
+    const plan::CollisionStats saved = plan::collision_stats();
+    const std::string js = plan::task_json(sc, topt, task);
+    plan::collision_stats() = saved;
+    return write_text_atomic(path, js, "--dump-task");
+}
+
+// Joint space with the joint limits. Sampling uses a narrower box (see
+// JointBoxSampler): +-pi for the +-2 pi joints (every orientation once;
+// IK may still return the 2 pi equivalents, which the space accepts), the
+// shoulder in [-pi, 0] so that the upper arm points up from the table.
+std::shared_ptr<ob::RealVectorStateSpace> joint_space() {
     auto space = std::make_shared<ob::RealVectorStateSpace>(UR5E_DOF);
     ob::RealVectorBounds bounds(UR5E_DOF);
     plan::Q lo, hi;
@@ -357,45 +360,21 @@ int main(int argc, char **argv) {
     space->setBounds(bounds);
     space->setStateSamplerAllocator(
         [lo, hi](const ob::StateSpace *s) { return std::make_shared<plan::JointBoxSampler>(s, lo, hi); });
+    return space;
+}
 
-    plan::Arm arm(sc.robot_base, sc.gripper);
-    plan::StageWorld world(sc, task);
-    plan::MotionParams mp;
-    mp.d_safe = gripper_d_safe(&sc.gripper);
-    mp.pregrasp_distance = topt.pregrasp_distance_m;
-    mp.d_preasm = topt.preasm_distance_m;
-    mp.verbose = verbose;
-    mp.lift_m = topt.lift_m;
-    mp.retreat_m = topt.retreat_m;
-    plan::MotionStats stats;
-    plan::MotionKit kit(task, arm, world, sc.gripper, mp, stats);
-
-    plan::Q home;
-    for (int j = 0; j < UR5E_DOF; ++j) home[j] = sc.home[j];
-    if (!ur5e_within_limits(home.data())) {
-        std::fprintf(stderr, "planner: %s: robot.home: outside the joint limits\n", scene_path.c_str());
-        return kExitBadInput;
-    }
-
-    int S = kit.num_stages(), regrasps = 0;
-    for (const plan::PieceTask &pt : task.pieces) regrasps += pt.regrasps();
-    std::fprintf(stderr, "planner: %s: %zu pieces, %d stages (%d re-grasps), sequence from %s, task %.3f s\n",
-                 sc.name.c_str(), task.pieces.size(), S, regrasps, task.sequence_source.c_str(), t_task);
-
-    int stage_no = 0;
-    auto progress = [&](const plan::StageReport &r) {
-        ++stage_no;
-        std::fprintf(stderr,
-                     "planner: stage %d/%d piece %c pose %d->%d: tree %zu, forest roots %zu, checks %llu, %.3f s\n",
-                     stage_no, S, r.piece, r.k_from, r.k_to, r.tree_size, r.forest_roots,
-                     (unsigned long long)r.checks, r.elapsed_s + t_task);
-    };
-
+struct Outcome {
     std::vector<plan::Step> steps;
     std::string failure;
     bool ok = false;
     size_t tree_size = 0, forest = 0;
-    const ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(std::max(0.0, time_limit_s - t_task));
+};
+
+Outcome run_motion(const std::string &algorithm, const std::shared_ptr<ob::RealVectorStateSpace> &space,
+                   plan::MotionKit &kit, const plan::MotionStats &stats, const plan::Q &home,
+                   const ob::PlannerTerminationCondition &ptc,
+                   const std::function<void(const plan::StageReport &)> &progress) {
+    Outcome r;
     if (algorithm == "paper") {
         auto si = std::make_shared<ob::SpaceInformation>(space);
         si->setStateValidityChecker(std::make_shared<StaticChecker>(si, kit, kit.reach(0, -1)));
@@ -413,19 +392,135 @@ int main(int argc, char **argv) {
         planner->setup();
         planner->on_stage = progress;
         const ob::PlannerStatus st = planner->solve(ptc);
-        ok = st == ob::PlannerStatus::EXACT_SOLUTION;
-        steps = planner->steps();
-        failure = planner->failure();
-        tree_size = planner->tree_size();
-        forest = planner->forest_roots();
+        r.ok = st == ob::PlannerStatus::EXACT_SOLUTION;
+        r.steps = planner->steps();
+        r.failure = planner->failure();
+        r.tree_size = planner->tree_size();
+        r.forest = planner->forest_roots();
     } else {
         plan::BaselinePlanner bp(space, kit);
         bp.on_stage = progress;
-        ok = bp.solve(home, ptc);
-        steps = bp.steps();
-        failure = bp.failure();
-        tree_size = stats.tree_nodes;
+        r.ok = bp.solve(home, ptc);
+        r.steps = bp.steps();
+        r.failure = bp.failure();
+        r.tree_size = stats.tree_nodes;
     }
+    return r;
+}
+
+void print_summary(const RunFacts &f, const Outcome &r, const plan::MotionStats &stats) {
+    const auto &cs = plan::collision_stats();
+    std::fprintf(stderr,
+                 "planner: planned %s with %s in %.3f s (task %.3f s): %d stages, %d re-grasps, %zu segments; "
+                 "tree %llu nodes created (%zu in the main tree), forest roots %llu created / %llu reconnected "
+                 "(%zu left), nodes dropped %llu; collision checks %llu node + %llu edge (%llu edges), "
+                 "of which shortcutting %llu edge and prefilter %llu; narrow phase %llu, nn queries %llu; "
+                 "grasp attempts %llu, place attempts %llu; "
+                 "joint path %.2f -> %.2f rad after shortcutting\n",
+                 f.scene.c_str(), f.algorithm.c_str(), f.time_s, f.task_s, f.stages, f.regrasps, r.steps.size(),
+                 (unsigned long long)stats.tree_nodes, r.tree_size,
+                 (unsigned long long)stats.forest_roots_created, (unsigned long long)stats.forest_roots_reconnected,
+                 r.forest, (unsigned long long)stats.nodes_killed, (unsigned long long)stats.node_checks,
+                 (unsigned long long)stats.edge_checks, (unsigned long long)stats.edges_checked,
+                 (unsigned long long)stats.shortcut_checks, (unsigned long long)stats.prefilter_checks,
+                 (unsigned long long)cs.narrow_tests, (unsigned long long)stats.nn_queries,
+                 (unsigned long long)stats.grasp_attempts, (unsigned long long)stats.place_attempts,
+                 stats.path_length_before, stats.path_length_after);
+}
+
+// The task layer (exit 2 for a pose out of reach, 3 when it finds no way);
+// -1 when task is built.
+int make_task(const scene::Scene &sc, const plan::TaskOptions &topt, plan::AssemblyTask &task) {
+    plan::prof::Scope timed(plan::prof::Task);
+    plan::Q home_q;
+    for (int j = 0; j < UR5E_DOF; ++j) home_q[j] = sc.home[j];
+    const std::string bad = reach_error(sc, topt, plan::Arm(sc.robot_base, sc.gripper), home_q);
+    if (!bad.empty()) {
+        std::fprintf(stderr, "planner: %s\n", bad.c_str());
+        return kExitBadInput;
+    }
+    try {
+        task = plan::build_task(sc, topt);
+    } catch (const plan::TaskError &e) {
+        std::fprintf(stderr, "planner: no plan: %s\n", e.what());
+        return kExitNoPlan;
+    }
+    return -1;
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+    Options o;
+    if (const int rc = parse_args(argc, argv, o); rc >= 0) return rc;
+    const std::string &algorithm = o.algorithm;
+    const uint64_t seed = o.seed;
+
+    // Every random choice goes through OMPL's RNG, seeded before any RNG
+    // exists (OMPL rejects seed 0, so the seed is offset by one).
+    ompl::RNG::setSeed((std::uint_fast32_t)(seed + 1));
+    ompl::msg::setLogLevel(o.verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_WARN);
+    // The time accounting runs only for --stats-json (a plain run pays one
+    // branch per timed call); it never feeds back into a choice.
+    if (!o.stats_path.empty()) plan::prof::start();
+    const auto t_start = std::chrono::steady_clock::now();
+    auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
+
+    scene::Scene sc;
+    try {
+        sc = scene::load(o.scene_path);
+    } catch (const scene::SceneError &e) {
+        std::fprintf(stderr, "planner: %s\n", e.what());
+        return kExitBadInput;
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "planner: %s: %s\n", o.scene_path.c_str(), e.what());
+        return kExitBadInput;
+    }
+
+    plan::TaskOptions topt;
+    topt.seed = seed;
+    plan::AssemblyTask task;
+    if (const int rc = make_task(sc, topt, task); rc >= 0) return rc;
+    const double t_task = elapsed();
+    if (!o.dump_path.empty() && !dump_task(o.dump_path, sc, topt, task)) return kExitBadInput;
+    if (o.out_path.empty()) return kExitOk;  // --dump-task alone
+
+    auto space = joint_space();
+    plan::Arm arm(sc.robot_base, sc.gripper);
+    plan::StageWorld world(sc, task);
+    plan::MotionParams mp;
+    mp.d_safe = gripper_d_safe(&sc.gripper);
+    mp.pregrasp_distance = topt.pregrasp_distance_m;
+    mp.d_preasm = topt.preasm_distance_m;
+    mp.verbose = o.verbose;
+    mp.lift_m = topt.lift_m;
+    mp.retreat_m = topt.retreat_m;
+    plan::MotionStats stats;
+    plan::MotionKit kit(task, arm, world, sc.gripper, mp, stats);
+
+    plan::Q home;
+    for (int j = 0; j < UR5E_DOF; ++j) home[j] = sc.home[j];
+    if (!ur5e_within_limits(home.data())) {
+        std::fprintf(stderr, "planner: %s: robot.home: outside the joint limits\n", o.scene_path.c_str());
+        return kExitBadInput;
+    }
+
+    int S = kit.num_stages(), regrasps = 0;
+    for (const plan::PieceTask &pt : task.pieces) regrasps += pt.regrasps();
+    std::fprintf(stderr, "planner: %s: %zu pieces, %d stages (%d re-grasps), sequence from %s, task %.3f s\n",
+                 sc.name.c_str(), task.pieces.size(), S, regrasps, task.sequence_source.c_str(), t_task);
+
+    int stage_no = 0;
+    auto progress = [&](const plan::StageReport &r) {
+        ++stage_no;
+        std::fprintf(stderr,
+                     "planner: stage %d/%d piece %c pose %d->%d: tree %zu, forest roots %zu, checks %llu, %.3f s\n",
+                     stage_no, S, r.piece, r.k_from, r.k_to, r.tree_size, r.forest_roots,
+                     (unsigned long long)r.checks, r.elapsed_s + t_task);
+    };
+
+    const ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(std::max(0.0, o.time_limit_s - t_task));
+    const Outcome r = run_motion(algorithm, space, kit, stats, home, ptc, progress);
     const double t_plan = elapsed();
     RunFacts facts;
     facts.scene = sc.name;
@@ -436,13 +531,13 @@ int main(int argc, char **argv) {
     facts.stages = S;
     facts.stages_done = stage_no;
     facts.regrasps = regrasps;
-    facts.tree_main = tree_size;
-    facts.roots_left = forest;
-    if (!ok) {
-        std::fprintf(stderr, "planner: no plan within %.1f s: %s\n", time_limit_s, failure.c_str());
+    facts.tree_main = r.tree_size;
+    facts.roots_left = r.forest;
+    if (!r.ok) {
+        std::fprintf(stderr, "planner: no plan within %.1f s: %s\n", o.time_limit_s, r.failure.c_str());
         facts.status = "no_plan";
-        facts.failure = failure;
-        if (!stats_path.empty()) write_stats_json(stats_path, facts, stats);
+        facts.failure = r.failure;
+        if (!o.stats_path.empty()) write_stats_json(o.stats_path, facts, stats);
         return kExitNoPlan;
     }
 
@@ -450,32 +545,16 @@ int main(int argc, char **argv) {
                                     "scene " + sc.name + ": " + std::to_string(S) + " stages, " +
                                         std::to_string(regrasps) + " re-grasps"};
     try {
-        wpf::write_plan(out_path, plan::make_plan(sc, task, arm, steps, header));
+        wpf::write_plan(o.out_path, plan::make_plan(sc, task, arm, r.steps, header));
     } catch (const std::exception &e) {
         std::fprintf(stderr, "planner: %s\n", e.what());
         return kExitBadInput;
     }
-    const auto &cs = plan::collision_stats();
-    std::fprintf(stderr,
-                 "planner: planned %s with %s in %.3f s (task %.3f s): %d stages, %d re-grasps, %zu segments; "
-                 "tree %llu nodes created (%zu in the main tree), forest roots %llu created / %llu reconnected "
-                 "(%zu left), nodes dropped %llu; collision checks %llu node + %llu edge (%llu edges), "
-                 "of which shortcutting %llu edge and prefilter %llu; narrow phase %llu, nn queries %llu; "
-                 "grasp attempts %llu, place attempts %llu; "
-                 "joint path %.2f -> %.2f rad after shortcutting\n",
-                 sc.name.c_str(), algorithm.c_str(), t_plan, t_task, S, regrasps, steps.size(),
-                 (unsigned long long)stats.tree_nodes, tree_size,
-                 (unsigned long long)stats.forest_roots_created, (unsigned long long)stats.forest_roots_reconnected,
-                 forest, (unsigned long long)stats.nodes_killed, (unsigned long long)stats.node_checks,
-                 (unsigned long long)stats.edge_checks, (unsigned long long)stats.edges_checked,
-                 (unsigned long long)stats.shortcut_checks, (unsigned long long)stats.prefilter_checks,
-                 (unsigned long long)cs.narrow_tests, (unsigned long long)stats.nn_queries,
-                 (unsigned long long)stats.grasp_attempts, (unsigned long long)stats.place_attempts,
-                 stats.path_length_before, stats.path_length_after);
-    if (!stats_path.empty()) {
+    print_summary(facts, r, stats);
+    if (!o.stats_path.empty()) {
         facts.status = "planned";
-        facts.segments = steps.size();
-        if (!write_stats_json(stats_path, facts, stats)) return kExitBadInput;
+        facts.segments = r.steps.size();
+        if (!write_stats_json(o.stats_path, facts, stats)) return kExitBadInput;
     }
     return kExitOk;
 }

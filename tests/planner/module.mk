@@ -16,3 +16,7 @@ TEST_DEPS += $(PL_TEST_DIR)/test_motion
 # determinism, bad input, an infeasible goal, the baseline (two planners at a time).
 TESTS += tests/planner/run_formations.sh
 TEST_DEPS += $(PLANNER_BIN) $(PLAN_CHECK) $(BIN)/executive
+
+# planner --dump-task: the task JSON against the scene and poses recomputed
+# here, the plan unchanged by it, atomic write, bad input.
+TESTS += tests/planner/test_dump_task.py
