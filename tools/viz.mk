@@ -5,19 +5,18 @@
 #   make viz                                what the Python tools need: the venv
 #                                           (tools/venv.sh), lcm-gen --python
 #                                           types, libkin as a shared object, the
-#                                           orientation-graph dump, the type jar
+#                                           planner (--dump-task), the type jar
 #
 # Outputs
 #   $(GEN)/python/ur5e_msgs/      lcm-gen --python of msgs/*.lcm
 #   $(LIBDIR)/libkin_viz.so       common/kin + common/soma built -fPIC, for ctypes
-#   $(BIN)/task_graph_dump        the planner task layer's orientation graph as JSON
+#   $(BIN)/planner                its --dump-task writes the task layer's graphs as JSON
 #   build/venv/                   tools/requirements.txt (tools/venv.sh)
 
 VIZ_PY_GEN_DIR   := $(GEN)/python
 VIZ_PY_GEN_STAMP := $(GEN)/.lcm_python.stamp
 VIZ_LIBKIN_SO    := $(LIBDIR)/libkin_viz.so
 VIZ_VENV_STAMP   := $(BUILD)/venv/.requirements
-VIZ_GRAPH_DUMP   := $(BIN)/task_graph_dump
 SPY_URL          ?= udpm://239.255.76.67:7667?ttl=0
 
 # Python types: into a scratch directory, then moved into place, so a failed
@@ -39,17 +38,10 @@ $(VIZ_LIBKIN_SO): $(KIN_SRCS) $(wildcard common/kin/*.h common/soma/*.h)
 $(VIZ_VENV_STAMP): tools/requirements.txt tools/venv.sh
 	bash tools/venv.sh
 
-VIZ_GRAPH_SRCS := tools/viz/task_graph_dump.cpp
-$(call objs,$(VIZ_GRAPH_SRCS)): EXTRA_CXXFLAGS := $(call pc_cflags,eigen3 ccd yaml-cpp)
-$(call objs,$(VIZ_GRAPH_SRCS)): EXTRA_CPPFLAGS := -I.
-
-$(VIZ_GRAPH_DUMP): $(call objs,$(VIZ_GRAPH_SRCS)) $(LIB_PLANTASK) $(LIB_SCENE) $(LIB_KIN)
-	@mkdir -p $(dir $@)
-	$(CXX) $(LDSAN) -o $@ $^ $(call pc_libs,ccd yaml-cpp) -lm
-
 VIZ_DEPS := $(VIZ_PY_GEN_STAMP) $(VIZ_LIBKIN_SO) $(VIZ_VENV_STAMP) $(LCM_JAR)
-ifneq ($(wildcard planner/task/task.cpp),)
-VIZ_DEPS += $(VIZ_GRAPH_DUMP)
+# orientation_graph.py runs the planner's --dump-task.
+ifneq ($(wildcard planner/main.cpp),)
+VIZ_DEPS += $(PLANNER_BIN)
 endif
 
 .PHONY: viz spy

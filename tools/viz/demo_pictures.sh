@@ -28,7 +28,7 @@ fi
 mkdir -p "$out"
 say() { echo "pictures: $*"; }
 rc=0
-echo "pictures: make viz (venv, Python types, libkin_viz.so, task_graph_dump)"
+echo "pictures: make viz (venv, Python types, libkin_viz.so, planner)"
 make --no-print-directory -s viz >"$out/make-viz.log" 2>&1 || { say "make viz failed: see $out/make-viz.log"; exit 1; }
 py=build/venv/bin/python
 export MPLBACKEND=Agg

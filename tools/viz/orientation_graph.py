@@ -11,8 +11,8 @@ planner's task layer on a bare table. The chosen path (start, intermediate
 poses, goal) is drawn in red with its step numbers.
 
 The graph comes from the planner's own task layer: GRAPH.json as written by
-build/bin/task_graph_dump (or by the planner's --dump-task once it exists),
-or, given a scene, this tool runs build/bin/task_graph_dump SCENE --seed N.
+`build/bin/planner SCENE --dump-task GRAPH.json` (schema in planner/README.md),
+or, given a scene, this tool runs that with --seed N.
 The path: the families of the poses in the JSON (build_task's choice), or
 with --plan, of the part poses of that plan file (what the plan does).
 --piece: the piece to draw (default: the first one that needs a re-grasp,
@@ -32,7 +32,7 @@ import vizlib as V  # noqa: E402
 import numpy as np  # noqa: E402
 
 DIR_NAMES = ["+x", "-x", "+y", "-y", "+z", "-z"]
-DUMP = os.path.join(V.BUILD_DIR, "bin", "task_graph_dump")
+PLANNER = os.path.join(V.BUILD_DIR, "bin", "planner")
 
 
 def axis_dir(d):
@@ -71,13 +71,13 @@ def load_graph(src, seed):
             return json.load(open(src))
         except (OSError, ValueError) as e:
             raise V.VizError(f"{src}: {e}") from None
-    if not os.access(DUMP, os.X_OK):
-        raise V.VizError(f"{DUMP} missing: run `make viz`")
+    if not os.access(PLANNER, os.X_OK):
+        raise V.VizError(f"{PLANNER} missing: run `make`")
     with tempfile.TemporaryDirectory() as td:
         out = os.path.join(td, "graph.json")
-        r = subprocess.run([DUMP, src, "--seed", str(seed), "-o", out], capture_output=True, text=True)
+        r = subprocess.run([PLANNER, src, "--seed", str(seed), "--dump-task", out], capture_output=True, text=True)
         if r.returncode != 0:
-            raise V.VizError(f"task_graph_dump {src}: exit {r.returncode}: {r.stderr.strip()}")
+            raise V.VizError(f"planner --dump-task {src}: exit {r.returncode}: {r.stderr.strip()}")
         return json.load(open(out))
 
 
@@ -181,7 +181,7 @@ def render(g, piece, out, plan_path=None):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("source", help="scene file, or the JSON of task_graph_dump")
+    ap.add_argument("source", help="scene file, or the JSON of planner --dump-task")
     ap.add_argument("-o", "--output", required=True)
     ap.add_argument("--piece")
     ap.add_argument("--plan")
