@@ -277,6 +277,40 @@ def merge_cyclictest(acc, hist, c):
     acc["overflows"] += c["overflows"] or 0
 
 
+def merge_latency_file(lj, info, ex, ex_hist, comp, phases):
+    """One replay's --latency-out file into its info and the rate's running
+    figures (ex, the wake-up histogram, compute and phase histograms).
+    Returns its wake-ups."""
+    w = lj["wake_latency_us"]
+    info.update({"wakeups": w["n"], "sleeps_interrupted": lj["sleeps_interrupted"],
+                 "wake_latency_max_us": w["max"],
+                 "missed": lj["missed_deadlines"], "ticks": lj["ticks"],
+                 "final_state_json": lj["final_state"], "rt_active_json": lj["rt_active"]})
+    ticks = w["n"]
+    rep_hist = {}
+    for b, c in w["hist"]:
+        ex_hist[int(round(b))] = ex_hist.get(int(round(b)), 0) + c
+        rep_hist[int(round(b))] = rep_hist.get(int(round(b)), 0) + c
+    info["p99_us"] = hist_pct_clamped(rep_hist, 0.99, w["overflow"], EXEC_LAT_BOUND_US, w["min"], w["max"])
+    if w["n"]:
+        ex["min"] = w["min"] if ex["min"] is None else min(ex["min"], w["min"])
+        ex["max"] = w["max"] if ex["max"] is None else max(ex["max"], w["max"])
+    ex["n"] += w["n"]
+    ex["overflow"] += w["overflow"]
+    ex["missed"] += lj["missed_deadlines"]
+    for kind in EXEC_KINDS:
+        merge_tenths_hist(comp[kind], lj["compute_us"][kind])
+    for ph in EXEC_PHASES:
+        merge_tenths_hist(phases[ph], (lj.get("phase_us") or {}).get(ph))
+    info["cpu_dma_latency_held_us"] = lj.get("cpu_dma_latency_held_us")
+    tw = lj["tick_work_us"]
+    if tw["n"]:
+        ex["work_sum"] += tw["mean"] * tw["n"]
+        ex["work_n"] += tw["n"]
+        ex["work_max"] = tw["max"] if ex["work_max"] is None else max(ex["work_max"], tw["max"])
+    return ticks
+
+
 def exec_rate(cfg, plan, rate, shim_use, cyc, pname, peer):
     """One rate of section 2 against one peer (the sim, or PEER): replays
     until cfg.exec_seconds of ticks, cyclictest beside each and after each."""
@@ -308,35 +342,7 @@ def exec_rate(cfg, plan, rate, shim_use, cyc, pname, peer):
             info["cyclictest_beside_samples"] = c["total"]
             info["cyclictest_beside_max_us"] = c["max"]
         ex["loads"].append(info["load"])
-        ticks = 0
-        if lj:
-            w = lj["wake_latency_us"]
-            info.update({"wakeups": w["n"], "sleeps_interrupted": lj["sleeps_interrupted"],
-                         "wake_latency_max_us": w["max"],
-                         "missed": lj["missed_deadlines"], "ticks": lj["ticks"],
-                         "final_state_json": lj["final_state"], "rt_active_json": lj["rt_active"]})
-            ticks = w["n"]
-            rep_hist = {}
-            for b, c in w["hist"]:
-                ex_hist[int(round(b))] = ex_hist.get(int(round(b)), 0) + c
-                rep_hist[int(round(b))] = rep_hist.get(int(round(b)), 0) + c
-            info["p99_us"] = hist_pct_clamped(rep_hist, 0.99, w["overflow"], EXEC_LAT_BOUND_US, w["min"], w["max"])
-            if w["n"]:
-                ex["min"] = w["min"] if ex["min"] is None else min(ex["min"], w["min"])
-                ex["max"] = w["max"] if ex["max"] is None else max(ex["max"], w["max"])
-            ex["n"] += w["n"]
-            ex["overflow"] += w["overflow"]
-            ex["missed"] += lj["missed_deadlines"]
-            for kind in EXEC_KINDS:
-                merge_tenths_hist(comp[kind], lj["compute_us"][kind])
-            for ph in EXEC_PHASES:
-                merge_tenths_hist(phases[ph], (lj.get("phase_us") or {}).get(ph))
-            info["cpu_dma_latency_held_us"] = lj.get("cpu_dma_latency_held_us")
-            tw = lj["tick_work_us"]
-            if tw["n"]:
-                ex["work_sum"] += tw["mean"] * tw["n"]
-                ex["work_n"] += tw["n"]
-                ex["work_max"] = tw["max"] if ex["work_max"] is None else max(ex["work_max"], tw["max"])
+        ticks = merge_latency_file(lj, info, ex, ex_hist, comp, phases) if lj else 0
         if aj:
             ex["alloc_files"] += 1
             for sec in ALLOC_SECTIONS:
