@@ -15,7 +15,7 @@ from benchlib import PAPER_MEANS, PAPER_TABLE2, REPO, TARGETS, log, machine_info
 
 # ------------------------------------------------------------------ planner
 # The planner's --stats-json (planner/main.cpp) carries every counter of its
-# summary line and the wall time per category (planner/profile.hpp); stderr is
+# summary line and the wall time per category (planner/motion/profile.hpp); stderr is
 # read only for what a run that wrote no JSON (crash, kill) leaves there.
 STAGE_RE = re.compile(r"planner: stage (\d+)/(\d+) piece (\S) pose .*: tree (\d+), forest roots (\d+), checks (\d+), "
                       r"([\d.]+) s")
