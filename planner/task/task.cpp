@@ -1,0 +1,200 @@
+// build_task: assembly sequence (given or chosen by assembly-by-disassembly),
+// per-stage feasible grasps, orientation-graph re-grasping with intermediate
+// poses on the table (paper Algorithm 1 lines 1-4, 3.1, 3.2; issue 4 items
+// 1, 2, 6, 10a, 10c).
+#include "task_builder.hpp"
+
+extern "C" {
+#include "soma/soma.h"
+}
+
+#include <cmath>
+#include <cstdint>
+
+namespace plan {
+namespace task_detail {
+
+namespace {
+
+// Highest lift considered for turning a piece with the pads in the air [m].
+constexpr double kMaxRotationLift_m = 0.25;
+
+}  // namespace
+
+Builder::Builder(const scene::Scene &sc, const TaskOptions &opt)
+    : sc_(sc), opt_(opt), rm_(sc), statics_(static_environment(sc)), n_((int)sc.pieces.size()),
+      wrist_(rm_.tcp_rigid_arm_shapes())
+{
+    for (const auto &p : sc.pieces)
+        if (!soma_piece(p.piece)) throw TaskError(std::string("piece ") + p.piece + ": unknown piece");
+}
+
+AssemblyTask Builder::run()
+{
+    AssemblyTask task;
+    std::vector<int> order;
+    if (!sc_.sequence.empty()) {
+        for (char c : sc_.sequence)
+            for (int i = 0; i < n_; i++)
+                if (sc_.pieces[i].piece == c) order.push_back(i);
+        if ((int)order.size() != n_) throw TaskError("sequence does not name every piece exactly once");
+        task.sequence_source = "scene";
+    } else {
+        order = choose_sequence();
+        task.sequence_source = "chosen";
+    }
+    uint32_t placed = 0;
+    for (int i : order) {
+        task.pieces.push_back(plan_piece(i, placed));
+        placed |= 1u << i;
+    }
+    return task;
+}
+
+PieceData &Builder::data(char c)
+{
+    auto it = data_.find(c);
+    if (it != data_.end()) return it->second;
+    PieceData &d = data_[c];
+    d.G = piece_grasps(c, sc_.cube, sc_.gripper, opt_);
+    d.rot.assign(d.G.size(), {1, -1, -1});
+    if (!opt_.allow_pad_rotation)
+        for (auto &r : d.rot) r[1] = r[2] = 0;
+    return d;
+}
+
+// The pads can turn grasp k's piece by kPadRot[ri] in the air (computed on first use).
+bool Builder::rot_ok(char c, int k, int ri)
+{
+    PieceData &d = data(c);
+    signed char &v = d.rot[k][ri];
+    if (v < 0) v = rotation_ok(check(c), d.G[k], kPadRot[ri]) ? 1 : 0;
+    return v == 1;
+}
+
+const OrientationGraph &Builder::graph(char c)
+{
+    PieceData &d = data(c);
+    if (!d.og_done) {
+        std::vector<std::array<char, 3>> ro(d.G.size());
+        for (size_t k = 0; k < d.G.size(); k++)
+            for (int ri = 0; ri < 3; ri++) ro[k][ri] = rot_ok(c, (int)k, ri);
+        d.og = orientation_graph(check(c), d.G, ro);
+        d.og_done = true;
+    }
+    return d.og;
+}
+
+PoseCheck Builder::check(char c) const
+{
+    return PoseCheck{c, sc_.cube, &sc_.gripper, &opt_, opt_.wrist_in_hand_checks ? &wrist_ : nullptr};
+}
+
+// Everything but piece i: statics, pieces in `placed` at their goals,
+// the others at their starts.
+ShapeSet Builder::env_without(int i, uint32_t placed) const
+{
+    ShapeSet e = statics_;
+    for (int j = 0; j < n_; j++) {
+        if (j == i) continue;
+        const auto &p = sc_.pieces[j];
+        e.add_piece(p.piece, (placed >> j & 1u) ? p.goal : p.start, sc_.cube);
+    }
+    return e;
+}
+
+ShapeSet Builder::pieces_without(int i, uint32_t placed, const Eigen::Isometry3d *own) const
+{
+    ShapeSet e;
+    for (int j = 0; j < n_; j++) {
+        const auto &p = sc_.pieces[j];
+        if (j == i) {
+            if (own) e.add_piece(p.piece, *own, sc_.cube);
+            continue;
+        }
+        e.add_piece(p.piece, (placed >> j & 1u) ? p.goal : p.start, sc_.cube);
+    }
+    return e;
+}
+
+// FG of one stage. first_only: stop at the first feasible grasp.
+Stage Builder::make_stage(int i, const Eigen::Isometry3d &A, const Eigen::Isometry3d &B, bool to_inter,
+                 const ShapeSet &env, int k_from, bool first_only)
+{
+    const char c = sc_.pieces[i].piece;
+    PieceData &d = data(c);
+    PoseCheck pc = check(c);
+    Stage st;
+    st.piece = c;
+    st.k_from = k_from;
+    st.k_to = k_from + 1;
+    st.to_intermediate = to_inter;
+    st.place_lift_m = opt_.place_lift_m;
+    st.place_directions = free_place_directions(c, B, sc_.cube, env, opt_.preasm_distance_m, opt_.place_lift_m);
+    if (st.place_directions.empty()) return st;
+    std::vector<int> pickable;
+    for (const Grasp &g : d.G) {
+        if (!pick_ok(pc, g, A, env)) continue;
+        pickable.push_back(g.id);
+        uint32_t m = place_mask(pc, g, 0.0, B, env, st.place_directions, opt_.place_lift_m);
+        if (m) {
+            st.feasible.push_back(stage_grasp(g, 0.0, A, B, m));
+            if (first_only) return st;
+        }
+    }
+    if (!st.feasible.empty()) return st;
+    // In-hand re-orientation by the pads (10c) only where a plain grasp
+    // cannot do the stage: it saves a re-grasp through the table.
+    for (int k : pickable)
+        for (int ri = 1; ri < 3; ri++) {
+            if (!rot_ok(c, k, ri)) continue;
+            uint32_t m = place_mask(pc, d.G[k], kPadRot[ri], B, env, st.place_directions, opt_.place_lift_m);
+            if (!m) continue;
+            const double L = rotation_lift(pc, d.G[k], kPadRot[ri], A, env, kMaxRotationLift_m);
+            if (L < 0.0) continue;
+            st.feasible.push_back(stage_grasp(d.G[k], kPadRot[ri], A, B, m));
+            st.feasible.back().rotation_lift_m = L;
+            if (first_only) return st;
+        }
+    return st;
+}
+
+StageGrasp Builder::stage_grasp(const Grasp &g, double r, const Eigen::Isometry3d &A, const Eigen::Isometry3d &B, uint32_t m) const
+{
+    StageGrasp sg;
+    sg.grasp = g.id;
+    sg.pad_rotation_rad = r;
+    sg.T_world_tcp_pick = A * g.T_piece_tcp;
+    sg.T_world_tcp_place = B * g.T_piece_tcp * rot_y(-r);
+    sg.place_dir_mask = m;
+    return sg;
+}
+
+PieceTask Builder::plan_piece(int i, uint32_t placed)
+{
+    const scene::PieceSpec &ps = sc_.pieces[i];
+    const ShapeSet env = env_without(i, placed);
+    PieceTask pt;
+    pt.piece = ps.piece;
+    pt.grasps = data(ps.piece).G;
+    Stage direct = make_stage(i, ps.start, ps.goal, false, env, 0);
+    if (stage_usable(i, direct, ps.start, placed)) {
+        pt.poses = {ps.start, ps.goal};
+        pt.stages = {direct};
+        return pt;
+    }
+    regrasp(i, placed, env, pt);
+    return pt;
+}
+
+}  // namespace task_detail
+
+AssemblyTask build_task(const scene::Scene &sc, const TaskOptions &opt)
+{
+    if (sc.pieces.empty()) throw TaskError("scene has no pieces");
+    if (sc.pieces.size() > 16) throw TaskError("scene has more than 16 pieces");
+    task_detail::Builder b(sc, opt);
+    return b.run();
+}
+
+}  // namespace plan
