@@ -136,7 +136,7 @@ def planner_runs_md(P, rows):
     shares = [r for r in rows if r["time_share"]]
     if shares:
         md += ["**Where the time goes** (the planner's `--stats-json`: steady_clock accumulators around the "
-               "calls, planner/profile.hpp; median share of the run's wall time over the solved runs). "
+               "calls, planner/motion/profile.hpp; median share of the run's wall time over the solved runs). "
                "The categories partition the run: *collision* = configuration and edge checks (link poses, "
                "broad and narrow phase) outside shortcutting; *IK* = analytic IK, DLS line stepping, Jacobian "
                "conditioning; *NN* = nearest-neighbour queries and NN structure updates; *shortcut* = path "
