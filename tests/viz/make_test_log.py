@@ -33,49 +33,6 @@ from ur5e_msgs import (executive_command_t, executive_status_t, joint_state_t,  
 T0_US = 1_765_000_000_000_000   # a fixed epoch, so the log is the same every run
 
 
-def timeline(plan):
-    """[(duration s, f(s) -> (q, width, rotation), seg index, kind, event or None)]."""
-    q = plan.home.copy()
-    w, r = 0.0, 0.0
-    out = []
-    for i, seg in enumerate(plan.segments):
-        if seg["kind"] == "joint":
-            for qn in seg["q"]:
-                qa, qb = q.copy(), qn.copy()
-                d = max(0.05, float(np.max(np.abs(qb - qa))) / 1.0)
-                out.append((d, (lambda s, qa=qa, qb=qb, w=w, r=r: (qa + s * (qb - qa), w, r)), i, 1, None))
-                q = qb
-        elif seg["kind"] == "line":
-            qa = q.copy()
-            Ta = V.fk(qa) @ plan.tcp
-            Tb = seg["to"]
-            pa, pb = Ta[:3, 3], Tb[:3, 3]
-            qa_q, qb_q = V.quat_from_pose(Ta), V.quat_from_pose(Tb)
-            T_tf_inv = np.linalg.inv(plan.tcp)
-            d = max(0.05, float(np.linalg.norm(pb - pa)) / seg["speed"])
-            state = {"q": qa}
-
-            def f(s, pa=pa, pb=pb, qa_q=qa_q, qb_q=qb_q, qend=seg["q"], T_tf_inv=T_tf_inv, state=state, w=w, r=r):
-                if s >= 1.0:
-                    return qend.copy(), w, r
-                T = V.pose_from_quat(pa + s * (pb - pa), V.slerp(qa_q, qb_q, s))
-                qs = V.ik_nearest(T @ T_tf_inv, state["q"])
-                if qs is None:
-                    qs = state["q"]
-                state["q"] = qs
-                return qs, w, r
-            out.append((d, f, i, 2, None))
-            q = seg["q"].copy()
-        elif seg["kind"] == "grip":
-            wa, ra, wb, rb = w, r, seg["width"], seg["rotation"]
-            out.append((0.3, (lambda s, q=q.copy(), wa=wa, ra=ra, wb=wb, rb=rb:
-                              (q, wa + s * (wb - wa), ra + s * (rb - ra))), i, 3, None))
-            w, r = wb, rb
-        else:
-            out.append((0.0, (lambda s, q=q.copy(), w=w, r=r: (q, w, r)), i, 0, seg))
-    return out
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("scene")
@@ -87,7 +44,7 @@ def main(argv=None):
     a = ap.parse_args(argv)
     scene = V.load_scene(a.scene)
     plan = V.load_plan(a.plan)
-    tl = timeline(plan)
+    tl = V.plan_timeline(plan)
     nseg = len(plan.segments)
     total = sum(d for d, *_ in tl)
     dt = 1.0 / a.rate

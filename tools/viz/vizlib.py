@@ -321,6 +321,54 @@ def load_plan(path):
     return p
 
 
+def plan_timeline(plan):
+    """The plan moved kinematically, the timing of tests/viz/make_test_log.py:
+    a joint leg takes max|dq| / 1 rad/s (at least 0.05 s), a line its length /
+    its speed (TCP interpolated, configuration from ur5e_ik_nearest), a grip
+    0.3 s, an event none. Not the executive's timing: for pictures of a plan
+    without a run. [(duration s, f(s) -> (q, width, rotation), segment index,
+    kind 1 joint 2 line 3 grip 0 event, event segment or None)]."""
+    q = plan.home.copy()
+    w, r = 0.0, 0.0
+    out = []
+    for i, seg in enumerate(plan.segments):
+        if seg["kind"] == "joint":
+            for qn in seg["q"]:
+                qa, qb = q.copy(), qn.copy()
+                d = max(0.05, float(np.max(np.abs(qb - qa))) / 1.0)
+                out.append((d, (lambda s, qa=qa, qb=qb, w=w, r=r: (qa + s * (qb - qa), w, r)), i, 1, None))
+                q = qb
+        elif seg["kind"] == "line":
+            qa = q.copy()
+            Ta = fk(qa) @ plan.tcp
+            Tb = seg["to"]
+            pa, pb = Ta[:3, 3], Tb[:3, 3]
+            qa_q, qb_q = quat_from_pose(Ta), quat_from_pose(Tb)
+            T_tf_inv = np.linalg.inv(plan.tcp)
+            d = max(0.05, float(np.linalg.norm(pb - pa)) / seg["speed"])
+            state = {"q": qa}
+
+            def f(s, pa=pa, pb=pb, qa_q=qa_q, qb_q=qb_q, qend=seg["q"], T_tf_inv=T_tf_inv, state=state, w=w, r=r):
+                if s >= 1.0:
+                    return qend.copy(), w, r
+                T = pose_from_quat(pa + s * (pb - pa), slerp(qa_q, qb_q, s))
+                qs = ik_nearest(T @ T_tf_inv, state["q"])
+                if qs is None:
+                    qs = state["q"]
+                state["q"] = qs
+                return qs, w, r
+            out.append((d, f, i, 2, None))
+            q = seg["q"].copy()
+        elif seg["kind"] == "grip":
+            wa, ra, wb, rb = w, r, seg["width"], seg["rotation"]
+            out.append((0.3, (lambda s, q=q.copy(), wa=wa, ra=ra, wb=wb, rb=rb:
+                              (q, wa + s * (wb - wa), ra + s * (rb - ra))), i, 3, None))
+            w, r = wb, rb
+        else:
+            out.append((0.0, (lambda s, q=q.copy(), w=w, r=r: (q, w, r)), i, 0, seg))
+    return out
+
+
 # ---- scene files ------------------------------------------------------------------
 class Scene:
     def __init__(self):
