@@ -11,6 +11,9 @@
 #   $(GEN)/python/ur5e_msgs/      lcm-gen --python of msgs/*.lcm
 #   $(LIBDIR)/libkin_viz.so       common/kin + common/soma built -fPIC, for ctypes
 #   $(BIN)/task_graph_dump        the planner task layer's orientation graph as JSON
+#   $(BUILD)/viz/npm/node_modules/three   three.js at the version pinned in
+#                                 tools/viz/viewer/package-lock.json (npm ci), which
+#                                 tools/viz/replay_html.py copies into each page
 #   build/venv/                   tools/requirements.txt (tools/venv.sh)
 
 VIZ_PY_GEN_DIR   := $(GEN)/python
@@ -47,7 +50,20 @@ $(VIZ_GRAPH_DUMP): $(call objs,$(VIZ_GRAPH_SRCS)) $(LIB_PLANTASK) $(LIB_SCENE) $
 	@mkdir -p $(dir $@)
 	$(CXX) $(LDSAN) -o $@ $^ $(call pc_libs,ccd yaml-cpp) -lm
 
-VIZ_DEPS := $(VIZ_PY_GEN_STAMP) $(VIZ_LIBKIN_SO) $(VIZ_VENV_STAMP) $(LCM_JAR)
+# three.js for the replay pages, from the npm registry at the version and
+# integrity hash of the committed lock file; installed into a scratch
+# directory and moved into place (a failed npm leaves nothing half-made).
+VIZ_NPM_DIR := $(BUILD)/viz/npm
+VIZ_THREE   := $(VIZ_NPM_DIR)/node_modules/three/build/three.module.min.js
+$(VIZ_THREE): tools/viz/viewer/package.json tools/viz/viewer/package-lock.json
+	@command -v npm >/dev/null || { echo "viz: npm not found (Node.js with npm is needed to fetch three.js)" >&2; exit 1; }
+	@rm -rf $(VIZ_NPM_DIR).tmp && mkdir -p $(VIZ_NPM_DIR).tmp
+	cp $^ $(VIZ_NPM_DIR).tmp/
+	cd $(VIZ_NPM_DIR).tmp && npm ci --no-audit --no-fund --ignore-scripts --loglevel=error
+	@rm -rf $(VIZ_NPM_DIR) && mv $(VIZ_NPM_DIR).tmp $(VIZ_NPM_DIR)
+	@touch $@
+
+VIZ_DEPS := $(VIZ_THREE) $(VIZ_PY_GEN_STAMP) $(VIZ_LIBKIN_SO) $(VIZ_VENV_STAMP) $(LCM_JAR)
 ifneq ($(wildcard planner/task.cpp),)
 VIZ_DEPS += $(VIZ_GRAPH_DUMP)
 endif
