@@ -21,6 +21,8 @@ PKGS=(
   default-jre fonts-dejavu-core
   # libFuzzer targets (tests/fuzz: clang + its fuzzer runtime) and valgrind memcheck
   clang libclang-rt-14-dev valgrind
+  # tools/viz: the replay page's test (tests/viz/test_viewer.sh), headless with SwiftShader WebGL
+  chromium
   # bench (make bench): cyclictest as the machine's own wake-up latency limit
   rt-tests
   # bench: ompl_benchmark_statistics (reads the planner bench's OMPL log format)

@@ -10,5 +10,5 @@ $(VIZ_PROBE_JAR): tests/viz/SpyProbe.java
 	jar cfm $@.tmp $(VIZ_TEST_DIR)/probe-manifest.txt -C $(VIZ_TEST_DIR)/probe-classes .
 	@mv $@.tmp $@
 
-TESTS     += tests/viz/test_viz_tools.sh tests/viz/test_spy.sh tests/viz/test_estop.sh
+TESTS     += tests/viz/test_viz_tools.sh tests/viz/test_spy.sh tests/viz/test_estop.sh tests/viz/test_viewer.sh
 TEST_DEPS += $(VIZ_DEPS) $(VIZ_PROBE_JAR) $(VM_STAMP)
