@@ -3,7 +3,7 @@
 by a socketpair instead of a CAN bus.
 
     python3 tools/dev/replay_local.py SCENE PLAN [--out DIR] [--lcm-log] [--lcm-url URL] [--lcm-netns]
-                                      [--rate HZ] [--realtime] [--sim-arg ARG] [--exec-arg ARG]
+                                      [--no-html] [--rate HZ] [--realtime] [--sim-arg ARG] [--exec-arg ARG]
                                       [--exec-env NAME=VALUE] [--exec-cpu N] [--sim-cpu N]
                                       [--sim-fifo PRIO] [--stop-after S] [--sim-prefix CMD] [--peer PROG]
 
@@ -18,6 +18,9 @@ tests and `make hil` use a real vcan interface.
 --lcm-log records every LCM channel with Debian's lcm-logger into OUT/lcm.log;
 everything then runs in a private network namespace (unshare -n, loopback
 multicast, ttl=0) so no LCM traffic leaves the machine.
+
+With --lcm-log it also writes OUT/replay.html, the interactive 3D replay
+of the run (tools/viz/replay_page.sh; --no-html: not).
 
 --lcm-url URL makes both programs publish on URL without creating a namespace:
 for a caller that is already inside a private one and listens there itself
@@ -117,6 +120,7 @@ def main():
                     help="run the sim under CMD, e.g. 'valgrind --tool=callgrind' (split like a shell)")
     ap.add_argument("--peer", default=None, metavar="PROG",
                     help="run PROG (e.g. build/bench/servo_peer) in the sim's place: PROG --can fd:N PLAN --rate HZ")
+    ap.add_argument("--no-html", action="store_true", help="with --lcm-log: no OUT/replay.html")
     ap.add_argument("--in-netns", action="store_true", help=argparse.SUPPRESS)
     a = ap.parse_args()
     exec_env = dict(os.environ)
@@ -141,7 +145,13 @@ def main():
     if (a.lcm_log or a.lcm_netns) and not a.in_netns:
         # Re-run ourselves in a private network namespace.
         argv = [sys.executable, os.path.abspath(__file__), "--in-netns"] + sys.argv[1:]
-        return subprocess.call(["unshare", "-n", "--"] + argv)
+        rc = subprocess.call(["unshare", "-n", "--"] + argv)
+        if a.lcm_log and not a.no_html:
+            # the interactive replay page of the run (tools/viz/README.md), outside the namespace
+            build = os.environ.get("BUILD", "build")
+            out = a.out or os.path.join(REPO, build, "dev", os.path.splitext(os.path.basename(a.plan))[0])
+            subprocess.call(["bash", os.path.join(REPO, "tools", "viz", "replay_page.sh"), a.scene, a.plan, out])
+        return rc
     if a.in_netns:
         netns_setup()
     lcm_url = a.lcm_url or LCM_URL

@@ -8,6 +8,8 @@
 #   OUTDIR/orientation_graph.png   SCENE (+ PLAN for the path)   (orientation_graph.py)
 #   OUTDIR/replay.gif, OUTDIR/csv/ HIL_DIR/lcm.log               (replay_gif.py, lcmlog2csv.py)
 #   OUTDIR/can_decoded.txt         HIL_DIR/candump.log           (canlog_decode.py)
+#   OUTDIR/replay.html             PLAN (+ HIL_DIR/lcm.log, report.json)  (replay_page.sh:
+#                                  the interactive 3D replay; the plan alone after --plan-only)
 # HIL_DIR: the `make hil` output directory; default: OUTDIR if it has an
 # lcm.log, else build/hil/<scene>-<plan>-lockstep (tools/vm/hil.sh's default).
 # Exit status: non-zero when a tool failed on inputs that exist.
@@ -41,6 +43,7 @@ else
 fi
 gargs=(); [ -f "$plan" ] && gargs=(--plan "$plan")
 $py tools/viz/orientation_graph.py "$scene" "${gargs[@]}" -o "$out/orientation_graph.png" || rc=1
+[ -f "$plan" ] && { bash tools/viz/replay_page.sh "$scene" "$plan" - "$out/replay.html" || rc=1; }
 fi
 [ $do_logs = 1 ] || exit $rc
 if [ -f "$hil/lcm.log" ]; then
@@ -59,13 +62,16 @@ PYEOF
 else
   say "no LCM log at $hil/lcm.log (no replay yet): no replay GIF, no CSV"
 fi
+if [ -f "$plan" ] && [ -f "$hil/lcm.log" -o -f "$hil/report.json" ]; then
+  bash tools/viz/replay_page.sh "$scene" "$plan" "$hil" "$out/replay.html" || rc=1
+fi
 if [ -f "$hil/candump.log" ]; then
   $py tools/viz/canlog_decode.py "$hil/candump.log" --summary >"$out/can_decoded.txt" || rc=1
   say "CAN log decoded: $out/can_decoded.txt ($(wc -l <"$out/can_decoded.txt") lines)"
 else
   say "no CAN log (record one with HIL_CANDUMP=1)"
 fi
-for f in storyboard.png orientation_graph.png replay.gif csv can_decoded.txt; do
+for f in storyboard.png orientation_graph.png replay.gif replay.html csv can_decoded.txt; do
   [ -e "$out/$f" ] && say "  $out/$f"
 done
 exit $rc

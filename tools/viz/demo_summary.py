@@ -81,10 +81,10 @@ def main():
         files = []
         for root, _, names in os.walk(a.outputs):
             for n in names:
-                if n.endswith((".png", ".gif", ".mp4", ".log", ".csv", ".json", ".wpf")):
+                if n.endswith((".png", ".gif", ".mp4", ".html", ".log", ".csv", ".json", ".wpf")):
                     files.append(os.path.relpath(os.path.join(root, n), a.outputs))
-        pics = sorted(f for f in files if f.endswith((".png", ".gif", ".mp4")))
-        logs = sorted(f for f in files if not f.endswith((".png", ".gif", ".mp4")))
+        pics = sorted(f for f in files if f.endswith((".png", ".gif", ".mp4", ".html")))
+        logs = sorted(f for f in files if not f.endswith((".png", ".gif", ".mp4", ".html")))
         print("pictures in %s/: %s" % (a.outputs, ", ".join(pics) if pics else "none"))
         print("logs and data in %s/: %s" % (a.outputs, ", ".join(logs) if logs else "none"))
     return 0

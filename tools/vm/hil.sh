@@ -27,6 +27,8 @@
 #   HIL_LCM_LOG=1|0     record every LCM channel with Debian's lcm-logger into
 #                       OUT/lcm.log (default 1); the sim then gets
 #                       --lcm $LCM_DEFAULT_URL (it publishes nothing without it)
+#   HIL_HTML=0|1        write OUT/replay.html, the interactive replay page
+#                       (tools/viz/replay_page.sh; default 1)
 #   HIL_CANDUMP=0|1     record the bus with `candump -l` into OUT/candump.log
 #                       (default 0: a lockstep run is ~10^4 frames/s)
 #
@@ -62,7 +64,10 @@ if [ "${1:-}" != --inside ]; then
   export SCENE PLAN HIL_MODE HIL_OUT="$out" BUILD=${BUILD:-build}
   export VM_TIMEOUT=${VM_TIMEOUT:-900} VM_MEM=${VM_MEM:-1024}
   if [ "$HIL_MODE" = realtime ] && [ -z "${VM_ICOUNT+x}" ]; then export VM_ICOUNT=0 VM_SMP=1; fi
-  VM_PASS_ENV="${VM_PASS_ENV:-} SCENE PLAN BUILD" exec "$here/run.sh" -- bash "$here/hil.sh" --inside
+  VM_PASS_ENV="${VM_PASS_ENV:-} SCENE PLAN BUILD" "$here/run.sh" -- bash "$here/hil.sh" --inside; rc=$?
+  # the interactive replay page of the run, on the host (tools/viz/README.md)
+  [ "${HIL_HTML:-1}" = 1 ] && bash "$repo/tools/viz/replay_page.sh" "$SCENE" "$PLAN" "$out"
+  exit $rc
 fi
 
 # ---- inside the harness: vcan0 is up, LCM has its local route ---------------
