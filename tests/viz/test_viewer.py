@@ -69,6 +69,25 @@ def make_inputs():
     return one, dev, rep, contact, f1, f1log
 
 
+def offset_log(src, dst, dq):
+    """A copy of an LCM log whose commanded joint 1 (UR5E_JOINT_STATE
+    position_cmd) is dq rad off the measured one: a run that did not follow."""
+    import lcm
+    sys.path.insert(0, os.path.join(BUILD, "gen", "python"))
+    from ur5e_msgs import joint_state_t
+    fp = joint_state_t._get_packed_fingerprint()
+    out = lcm.EventLog(dst, "w", overwrite=True)
+    for ev in lcm.EventLog(src, "r"):
+        data = ev.data
+        if ev.channel == "UR5E_JOINT_STATE" and data[:8] == fp:
+            m = joint_state_t.decode(data)
+            m.position_cmd = [m.position_cmd[0] + dq] + list(m.position_cmd[1:])
+            data = m.encode()
+        out.write_event(ev.timestamp, ev.channel, data)
+    out.close()
+    return dst
+
+
 def page(out, *args):
     run([PY, "tools/viz/replay_html.py"] + list(args) + ["-o", out])
     return out
@@ -162,6 +181,8 @@ def main():
     json.dump(contact, open(c_path, "w"), indent=1)
     p_contact = page(os.path.join(OUT, "one_piece-contact.html"), one, log, c_path)
     p_plan = page(os.path.join(OUT, "one_piece-plan.html"), one)
+    p_offset = page(os.path.join(OUT, "one_piece-offset.html"), one,
+                    offset_log(log, os.path.join(OUT, "one_piece-offset.lcm"), 0.3), report)
     p_f1 = page(os.path.join(OUT, "formation1.html"), f1, f1log)
     size_mb = os.path.getsize(p_f1) / 1e6
     t.check(size_mb < 5.0, "formation page under 5 MB", f"{size_mb:.2f} MB")
@@ -257,6 +278,25 @@ def main():
         problems = b.problems(url)
         t.check(not problems, "the contact page: no console error, failed or outside request", "; ".join(problems))
 
+        # ---- planned beside measured: a log whose command is 0.3 rad off on joint 1
+        b.events.clear()
+        url, _ = open_page(b, p_offset, f"t={0.6 * t_pick:.3f}&cam={cam}")
+        shot = b.screenshot(os.path.join(OUT, "one_piece-ghost.png"))
+        st = b.eval("viewer.state()")
+        Tg = np.array(st["tcpGhost"]).reshape(4, 4)
+        want = world_tcp(scene, plan, st["qCmd"][:6])
+        dg = float(np.max(np.abs(Tg[:3, 3] - want[:3, 3])))
+        dm = float(np.linalg.norm(Tg[:3, 3] - np.array(st["tcp"]).reshape(4, 4)[:3, 3]))
+        t.check(st["ghostShown"] and dg < 1e-6 and dm > 0.05,
+                "ghost: the commanded arm is drawn at FK(position_cmd), apart from the measured one",
+                f"shown {st['ghostShown']}, {dg:.1e} m from FK, {dm * 1e3:.0f} mm from the measured TCP")
+        xy = b.eval(f"viewer.project({json.dumps(list(Tg[:3, 3] + Tg[:3, 2] * -0.11))})")  # the palm
+        c = pixel(shot, xy)
+        t.check(clear_of_panels(b, xy) and c[0] > c[2] + 40 and c[0] > 150, "ghost screenshot: orange where its palm projects",
+                f"{c} at {xy}")
+        problems = b.problems(url)
+        t.check(not problems, "the ghost page: no console error, failed or outside request", "; ".join(problems))
+
         # ---- the plan alone: a storyboard from home to the goal
         b.events.clear()
         url, _ = open_page(b, p_plan, f"t=0&cam={cam}")
@@ -289,7 +329,9 @@ def main():
         with H.Browser(width=W, height=HGT) as b:
             url, wall = open_page(b, p_f1, "t=0")
             opens.append((b.eval("viewer.readyMs"), wall * 1e3))
+            c0 = b.cpu_seconds()
             fpss.append(b.eval("viewer.scrub(150)", timeout=120))
+            fpss[-1]["cpu_ms"] = (b.cpu_seconds() - c0) * 1e3 / 151
             if k == 0:
                 b.screenshot(os.path.join(OUT, "formation1-t0.png"))
             problems = b.problems(url)
@@ -299,8 +341,9 @@ def main():
     best = max(fpss, key=lambda f: f["fps"])
     t.note("formation 1 open (navigation start to first frame): %s ms; wall from navigate: %s ms; load %s" % (
         ", ".join("%.0f" % o[0] for o in opens), ", ".join("%.0f" % o[1] for o in opens), open("/proc/loadavg").read().split()[0]))
-    t.note("formation 1 scrub at %dx%d: %s fps (worst frame %s ms)" % (
-        W, HGT, ", ".join("%.1f" % f["fps"] for f in fpss), ", ".join("%.0f" % f["worst_ms"] for f in fpss)))
+    t.note("formation 1 scrub at %dx%d: %s fps (worst frame %s ms; browser CPU %s ms per frame)" % (
+        W, HGT, ", ".join("%.1f" % f["fps"] for f in fpss), ", ".join("%.0f" % f["worst_ms"] for f in fpss),
+        ", ".join("%.1f" % f["cpu_ms"] for f in fpss)))
     # The targets are for this machine as it is, not shared with other jobs:
     # with more runnable work than CPUs (1-minute load average, read before
     # and after) the figures are printed and the two checks skipped, unless

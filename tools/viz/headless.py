@@ -168,6 +168,20 @@ class Browser:
                 out.append("request failed: %s %s" % (p.get("type", ""), p.get("errorText", "")))
         return [re.sub(r"data:[^\s)]{40,}", "data:...", x)[:600] for x in out]
 
+    def cpu_seconds(self):
+        """CPU time (user + system) of this browser's processes so far: every
+        process whose command line names its profile directory."""
+        total, tck = 0.0, os.sysconf("SC_CLK_TCK")
+        for pid in filter(str.isdigit, os.listdir("/proc")):
+            try:
+                if self.profile not in open(f"/proc/{pid}/cmdline").read():
+                    continue
+                f = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            total += (int(f[11]) + int(f[12])) / tck
+        return total
+
     def requests(self):
         return [ev["params"]["request"]["url"] for ev in self.events if ev["method"] == "Network.requestWillBeSent"]
 

@@ -49,7 +49,7 @@ renderer.outputColorSpace = THREE.LinearSRGBColorSpace;
 // While the scene moves, software GL renders fewer pixels (the canvas is
 // scaled up); 0.25 s after the last change one frame at full resolution.
 const fullRatio = window.devicePixelRatio || 1;
-const motionRatio = fullRatio * (params.has('motionres') ? Number(params.get('motionres')) : (software ? 0.6 : 1));
+const motionRatio = fullRatio * (params.has('motionres') ? Number(params.get('motionres')) : (software ? 0.5 : 1));
 renderer.setPixelRatio(fullRatio);
 view.appendChild(renderer.domElement);
 const scene = new THREE.Scene();
@@ -116,7 +116,7 @@ function buildArm(ghost) {
   for (let i = 0; i < 7; i++) { const g = new THREE.Group(); g.matrixAutoUpdate = false; links.push(g); root.add(g); }
   for (const s of M.shapes) {
     const which = s.link === 0 ? 'base' : (/arm/.test(s.name) ? 'tube' : 'joint');
-    const geo = s.kind === 'capsule' ? new THREE.CapsuleGeometry(s.radius, s.length, 6, 20).rotateX(Math.PI / 2)
+    const geo = s.kind === 'capsule' ? new THREE.CapsuleGeometry(s.radius, s.length, 4, 16).rotateX(Math.PI / 2)
                                      : new THREE.BoxGeometry(s.size[0], s.size[1], s.size[2]);
     const mesh = fixed(new THREE.Mesh(geo, m[which]), rowMajor(s.T));
     mesh.name = s.name;
@@ -236,7 +236,16 @@ let now = 0;
 function apply(t, noRender) {
   now = Math.min(D.duration, Math.max(0, t));
   setArm(arm, sampleAt(D.q, now));
-  if (ghost) setArm(ghost, sampleAt(D.q_cmd, now));
+  if (ghost) {
+    // Where the commanded arm coincides with the measured one it is hidden
+    // behind it anyway: not drawn then (it costs a third of a software frame).
+    const c = sampleAt(D.q_cmd, now), m = sampleAt(D.q, now);
+    let apart = Math.abs(c[6] - m[6]) > 0.002 || Math.abs(c[7] - m[7]) > 0.01;
+    for (let k = 0; k < 6 && !apart; k++) apart = Math.abs(c[k] - m[k]) > 0.002;
+    ghost.apart = apart;
+    ghost.root.visible = apart && showGhost;
+    if (apart) setArm(ghost, c);
+  }
   for (const name in pieces) {
     const p = pieces[name];
     p.g.matrixAutoUpdate = false;
@@ -298,7 +307,8 @@ function toggle(label, colour, on, fn) {
 $('title').textContent = D.title;
 $('mode').textContent = D.mode === 'log' ? `run log (${D.joint_channel}), ${fmt(D.duration, 1)} s` : `plan only (kinematic timing), ${fmt(D.duration, 1)} s`;
 toggle(D.mode === 'log' ? 'measured arm' : 'planned arm', '#3f77b0', true, v => { arm.root.visible = v; });
-if (ghost) toggle('planned (commanded) arm', '#ff8c1a', true, v => { ghost.root.visible = v; });
+let showGhost = true;
+if (ghost) toggle('planned (commanded) arm', '#ff8c1a', true, v => { showGhost = v; });
 toggle('planned TCP path', '#c2185b', true, v => { pathLine.visible = v; });
 toggle('goals', '#888', true, v => { goals.visible = v; });
 const showMarkers = toggle('contacts', '#ff1744', true, () => {});
@@ -414,7 +424,7 @@ window.viewer = {
   state() {
     scene.updateMatrixWorld(true);
     const out = { t: now, q: sampleAt(D.q, now), tcp: toRowMajor(arm.hand.matrixWorld), pieces: {}, markers: [] };
-    if (ghost) { out.qCmd = sampleAt(D.q_cmd, now); out.tcpGhost = toRowMajor(ghost.hand.matrixWorld); }
+    if (ghost) { out.qCmd = sampleAt(D.q_cmd, now); out.tcpGhost = toRowMajor(ghost.hand.matrixWorld); out.ghostShown = ghost.root.visible; }
     for (const name in pieces) out.pieces[name] = toRowMajor(pieces[name].g.matrixWorld);
     for (const mk of markers) out.markers.push(mk ? { visible: mk.g.visible, hot: mk.hot, p: worldPos(mk.g), t0: mk.e.t0 } : null);
     return out;
