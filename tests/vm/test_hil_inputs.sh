@@ -13,7 +13,7 @@ fail() { echo "not ok - $1: $2"; failed=$((failed + 1)); }
 ext=$(mktemp -d /tmp/hil-inputs.XXXXXX) || exit 1
 trap 'rm -rf "$ext"' EXIT
 standin="bash tests/vm/hil_standin.sh"
-export HIL_SIM_CMD="$standin sim" HIL_EXEC_CMD="$standin executive" HIL_LCM_LOG=0 HIL_SIM_STARTUP_S=1 BUILD="$build"
+export HIL_HTML=0 HIL_SIM_CMD="$standin sim" HIL_EXEC_CMD="$standin executive" HIL_LCM_LOG=0 HIL_SIM_STARTUP_S=1 BUILD="$build"
 
 # 1. scene and plan outside the repository, output outside it too
 cp scenes/formation1.yaml "$ext/cell.yaml"
