@@ -1,20 +1,14 @@
-# Kinematics, gripper and UR5e collision geometry tests (common/kin).
-KIN_TEST_DIR := $(BIN)/tests/kin
+# Kinematics, gripper and UR5e collision geometry tests (common/kin): one
+# program each, sharing the reference math of tests/kin/kin_test_util.h.
+KIN_TEST_DIR   := $(BIN)/tests/kin
+KIN_TEST_NAMES := test_kin test_kin_gripper test_kin_shapes test_soma
+KIN_TEST_BINS  := $(patsubst %,$(KIN_TEST_DIR)/%,$(KIN_TEST_NAMES))
 
-$(call objs,tests/kin/test_kin.c): EXTRA_CPPFLAGS := -Itests
+$(call objs,$(patsubst %,tests/kin/%.c,$(KIN_TEST_NAMES))): EXTRA_CPPFLAGS := -Itests
 
-$(KIN_TEST_DIR)/test_kin: $(call objs,tests/kin/test_kin.c) $(LIB_KIN)
+$(KIN_TEST_DIR)/%: $(OBJ)/tests/kin/%.c.o $(LIB_KIN)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDSAN) -o $@ $^ -lm
 
-TESTS     += $(KIN_TEST_DIR)/test_kin
-TEST_DEPS += $(KIN_TEST_DIR)/test_kin
-
-$(call objs,tests/kin/test_soma.c): EXTRA_CPPFLAGS := -Itests
-
-$(KIN_TEST_DIR)/test_soma: $(call objs,tests/kin/test_soma.c) $(LIB_KIN)
-	@mkdir -p $(dir $@)
-	$(CC) $(LDSAN) -o $@ $^ -lm
-
-TESTS     += $(KIN_TEST_DIR)/test_soma
-TEST_DEPS += $(KIN_TEST_DIR)/test_soma
+TESTS     += $(KIN_TEST_BINS)
+TEST_DEPS += $(KIN_TEST_BINS)
