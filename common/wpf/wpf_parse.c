@@ -1,7 +1,10 @@
 /* Strict parser of the plan (waypoint) file format v1 (see FORMAT.md).
  * One line at a time into a caller-given wpf_plan_t; no heap allocation.
- * Every error records line, column and what was expected. */
+ * Every error records line, column and what was expected. A line is
+ * dispatched on its keyword through a table (keyword, token count, checks,
+ * handler); the token and value parsers are in wpf_values.c. */
 #include "wpf/wpf.h"
+#include "wpf/wpf_parse_internal.h"
 
 #include <errno.h>
 #include <math.h>
@@ -10,210 +13,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define WPF_MAX_TOKENS 16   /* tokens remembered per line; the longest valid line has 10 */
-
-typedef struct {
-    const char *s;   /* start of the token (not NUL-terminated) */
-    int len;         /* length [bytes] */
-    int col;         /* 1-based column of its first byte */
-} token_t;
-
-typedef enum { BLOCK_NONE = 0, BLOCK_JOINT, BLOCK_LINE } block_t;
-
-typedef struct {
-    wpf_plan_t *plan;
-    wpf_error_t *err;
-    int lineno;            /* current line, 1-based */
-    int seen_magic;        /* `wpf 1` read */
-    int seen_robot, seen_scene, seen_tcp, seen_home;
-    int robot_line, tcp_line, home_line, scene_line;
-    block_t block;         /* segment block currently open */
-    int block_line;        /* line of the open block's keyword */
-    int line_has_to, line_has_q;
-    char held_piece;       /* piece held according to the events so far, 0 = none */
-    int held_line;         /* line of the pick event that took it */
-} parser_t;
-
-static int fail(parser_t *ps, int line, int col, const char *fmt, ...)
-{
-    va_list ap;
-    ps->err->line = line;
-    ps->err->col = col;
-    va_start(ap, fmt);
-    vsnprintf(ps->err->msg, sizeof ps->err->msg, fmt, ap);
-    va_end(ap);
-    return WPF_ESYNTAX;
-}
-
-static int tok_is(const token_t *t, const char *word)
-{
-    size_t n = strlen(word);
-    return (size_t)t->len == n && memcmp(t->s, word, n) == 0;
-}
-
-/* Copy a token for messages, truncated with "..." so messages stay short. */
-static const char *tok_str(const token_t *t, char *buf, size_t cap)
-{
-    size_t n = (size_t)t->len;
-    if (n + 1 > cap) {
-        n = cap - 4;
-        memcpy(buf, t->s, n);
-        memcpy(buf + n, "...", 4);
-    } else {
-        memcpy(buf, t->s, n);
-        buf[n] = '\0';
-    }
-    return buf;
-}
-
-/* Decimal floating point only: [+-]? (d+ [. d*]? | . d+) ([eE] [+-]? d+)?
- * Anything else (hex, nan, inf, trailing characters) is rejected; so is a
- * value that overflows to infinity. */
-static int parse_number(parser_t *ps, const token_t *t, const char *what, double *out)
-{
-    char buf[64], shown[40];
-    int i = 0, digits = 0;
-    const char *s = t->s;
-    int n = t->len;
-    if (i < n && (s[i] == '+' || s[i] == '-')) i++;
-    while (i < n && s[i] >= '0' && s[i] <= '9') { i++; digits++; }
-    if (i < n && s[i] == '.') {
-        i++;
-        while (i < n && s[i] >= '0' && s[i] <= '9') { i++; digits++; }
-    }
-    if (digits > 0 && i < n && (s[i] == 'e' || s[i] == 'E')) {
-        int exp_digits = 0;
-        i++;
-        if (i < n && (s[i] == '+' || s[i] == '-')) i++;
-        while (i < n && s[i] >= '0' && s[i] <= '9') { i++; exp_digits++; }
-        if (exp_digits == 0) digits = 0;
-    }
-    if (digits == 0 || i != n) {
-        int k = (n > 0 && (s[0] == '+' || s[0] == '-')) ? 1 : 0;
-        const char *rest = s + k;
-        int rn = n - k;
-        if ((rn == 3 && (strncmp(rest, "nan", 3) == 0 || strncmp(rest, "NaN", 3) == 0 ||
-                         strncmp(rest, "NAN", 3) == 0)) ||
-            (rn == 3 && (strncmp(rest, "inf", 3) == 0 || strncmp(rest, "Inf", 3) == 0 ||
-                         strncmp(rest, "INF", 3) == 0)) ||
-            (rn == 8 && (strncmp(rest, "infinity", 8) == 0 || strncmp(rest, "Infinity", 8) == 0)))
-            return fail(ps, ps->lineno, t->col, "NaN/Inf not allowed: expected a finite decimal number for %s, got '%s'",
-                        what, tok_str(t, shown, sizeof shown));
-        return fail(ps, ps->lineno, t->col, "expected a decimal number for %s, got '%s'",
-                    what, tok_str(t, shown, sizeof shown));
-    }
-    if ((size_t)n >= sizeof buf)
-        return fail(ps, ps->lineno, t->col, "number too long for %s (max %d chars)", what,
-                    (int)sizeof buf - 1);
-    memcpy(buf, s, (size_t)n);
-    buf[n] = '\0';
-    errno = 0;
-    char *end = NULL;
-    double v = strtod(buf, &end);
-    if (end != buf + n)
-        return fail(ps, ps->lineno, t->col, "expected a decimal number for %s, got '%s'",
-                    what, tok_str(t, shown, sizeof shown));
-    if (!isfinite(v) || (errno == ERANGE && fabs(v) > 1.0))
-        return fail(ps, ps->lineno, t->col, "number out of range for %s: '%s' (NaN/Inf not allowed)",
-                    what, tok_str(t, shown, sizeof shown));
-    /* Underflow to a subnormal or zero is harmless: the value is ~0. */
-    *out = v;
-    return WPF_OK;
-}
-
-static int parse_index(parser_t *ps, const token_t *t, int *out)
-{
-    char shown[40];
-    int v = 0;
-    if (t->len == 0 || t->len > 3) goto bad;
-    for (int i = 0; i < t->len; i++) {
-        if (t->s[i] < '0' || t->s[i] > '9') goto bad;
-        v = v * 10 + (t->s[i] - '0');
-    }
-    *out = v;
-    return WPF_OK;
-bad:
-    return fail(ps, ps->lineno, t->col, "expected a pose index 0..%d, got '%s'",
-                WPF_MAX_POSE_INDEX, tok_str(t, shown, sizeof shown));
-}
-
-static int parse_piece(parser_t *ps, const token_t *t, char *out)
-{
-    char shown[40];
-    if (t->len == 1 && strchr("VLTZABP", t->s[0]) != NULL) {
-        *out = t->s[0];
-        return WPF_OK;
-    }
-    return fail(ps, ps->lineno, t->col, "expected a piece letter (one of V L T Z A B P), got '%s'",
-                tok_str(t, shown, sizeof shown));
-}
-
-/* Exactly `want` values after the keyword: complain at the first extra token
- * or at the end of the line. */
-static int expect_count(parser_t *ps, const token_t *tok, int ntok, int line_len, int want,
-                        const char *usage)
-{
-    int got = ntok - 1;
-    if (got == want) return WPF_OK;
-    if (got > want) {
-        char shown[40];
-        int idx = want + 1;
-        if (idx >= WPF_MAX_TOKENS) idx = WPF_MAX_TOKENS - 1;
-        return fail(ps, ps->lineno, tok[idx].col,
-                    "wrong token count: expected '%s' (%d value%s), got %d (trailing garbage '%s')",
-                    usage, want, want == 1 ? "" : "s", got, tok_str(&tok[idx], shown, sizeof shown));
-    }
-    return fail(ps, ps->lineno, line_len + 1,
-                "wrong token count: expected '%s' (%d value%s), got %d", usage, want,
-                want == 1 ? "" : "s", got);
-}
-
-static int parse_numbers(parser_t *ps, const token_t *tok, int first, int count, const char *what,
-                         double *out)
-{
-    for (int i = 0; i < count; i++) {
-        int rc = parse_number(ps, &tok[first + i], what, &out[i]);
-        if (rc != WPF_OK) return rc;
-    }
-    return WPF_OK;
-}
-
-static int parse_joints(parser_t *ps, const token_t *tok, int first, double q[UR5E_DOF])
-{
-    int rc = parse_numbers(ps, tok, first, UR5E_DOF, "a joint value [rad]", q);
-    if (rc != WPF_OK) return rc;
-    for (int j = 0; j < UR5E_DOF; j++) {
-        if (q[j] < UR5E_JOINT_MIN_RAD[j] || q[j] > UR5E_JOINT_MAX_RAD[j])
-            return fail(ps, ps->lineno, tok[first + j].col,
-                        "joint value outside limits: joint %d = %.9g rad, expected within [%.9g, %.9g]",
-                        j + 1, q[j], UR5E_JOINT_MIN_RAD[j], UR5E_JOINT_MAX_RAD[j]);
-    }
-    return WPF_OK;
-}
-
-static int parse_pose(parser_t *ps, const token_t *tok, int first, double p[3], double qwxyz[4])
-{
-    int rc = parse_numbers(ps, tok, first, 3, "a position [m]", p);
-    if (rc != WPF_OK) return rc;
-    rc = parse_numbers(ps, tok, first + 3, 4, "a quaternion component", qwxyz);
-    if (rc != WPF_OK) return rc;
-    double n = sqrt(qwxyz[0] * qwxyz[0] + qwxyz[1] * qwxyz[1] + qwxyz[2] * qwxyz[2] +
-                    qwxyz[3] * qwxyz[3]);
-    if (fabs(n - 1.0) > WPF_QUAT_UNIT_TOL)
-        return fail(ps, ps->lineno, tok[first + 3].col,
-                    "quaternion not unit: norm %.9g, expected 1 within %g (order qw qx qy qz)", n,
-                    WPF_QUAT_UNIT_TOL);
-    return WPF_OK;
-}
-
 static int require_header(parser_t *ps, const token_t *kw)
 {
-    if (!ps->seen_robot)
-        return fail(ps, ps->lineno, kw->col, "expected 'robot ur5e' before the first segment");
-    if (!ps->seen_tcp)
-        return fail(ps, ps->lineno, kw->col, "expected 'tcp x y z qw qx qy qz' before the first segment");
-    if (!ps->seen_home)
-        return fail(ps, ps->lineno, kw->col, "expected 'home j1 .. j6' before the first segment");
+    if (!ps->header_line[HDR_ROBOT])
+        return wpfp_fail(ps, ps->lineno, kw->col, "expected 'robot ur5e' before the first segment");
+    if (!ps->header_line[HDR_TCP])
+        return wpfp_fail(ps, ps->lineno, kw->col, "expected 'tcp x y z qw qx qy qz' before the first segment");
+    if (!ps->header_line[HDR_HOME])
+        return wpfp_fail(ps, ps->lineno, kw->col, "expected 'home j1 .. j6' before the first segment");
     return WPF_OK;
 }
 
@@ -223,7 +30,7 @@ static int new_segment(parser_t *ps, const token_t *kw, wpf_seg_kind_t kind, wpf
     int rc = require_header(ps, kw);
     if (rc != WPF_OK) return rc;
     if (pl->num_segments >= WPF_MAX_SEGMENTS)
-        return fail(ps, ps->lineno, kw->col, "too many segments: WPF_MAX_SEGMENTS = %d exceeded",
+        return wpfp_fail(ps, ps->lineno, kw->col, "too many segments: WPF_MAX_SEGMENTS = %d exceeded",
                     WPF_MAX_SEGMENTS);
     wpf_segment_t *s = &pl->segments[pl->num_segments++];
     memset(s, 0, sizeof *s);
@@ -240,256 +47,362 @@ static const wpf_part_pose_t *find_part(const wpf_plan_t *pl, char piece, int k)
     return NULL;
 }
 
-static int handle_line_tokens(parser_t *ps, const token_t *tok, int ntok, int line_len)
+/* ---- keyword table ------------------------------------------------------------
+ * A line is handled by the table entry of its first token: `check` (state
+ * preconditions, optional), then the token count (`values` after the keyword,
+ * or KW_HANDLER_COUNTS when the handler reads a sub-keyword first), then
+ * `handle`. The order of these steps is what the error messages promise
+ * (e.g. a duplicate 'robot' is reported before its token count). */
+typedef struct keyword keyword_t;
+typedef int (*kw_fn_t)(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len);
+
+#define KW_HANDLER_COUNTS (-1)
+
+struct keyword {
+    const char *word;
+    unsigned blocks;     /* block table only: the blocks (1 << BLOCK_*) the line belongs to */
+    int values;          /* tokens after the keyword, or KW_HANDLER_COUNTS */
+    const char *usage;   /* for the wrong-token-count message */
+    int header;          /* HDR_* of a once-only header line (its line is recorded), else -1 */
+    kw_fn_t check;       /* optional, before the token count */
+    kw_fn_t handle;
+};
+
+/* Once, and before the first segment. */
+static int check_header_once(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
+{
+    (void)ntok; (void)line_len;
+    if (ps->header_line[k->header])
+        return wpfp_fail(ps, ps->lineno, tok[0].col, "duplicate '%s' (first at line %d)", k->word,
+                    ps->header_line[k->header]);
+    if (ps->plan->num_segments > 0)
+        return wpfp_fail(ps, ps->lineno, tok[0].col, "'%s' must come before the first segment", k->word);
+    return WPF_OK;
+}
+
+static int check_before_segments(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
+{
+    (void)ntok; (void)line_len;
+    if (ps->plan->num_segments > 0)
+        return wpfp_fail(ps, ps->lineno, tok[0].col, "%s lines must come before the first segment (line %d)", k->word,
+                    ps->plan->segments[0].line);
+    return WPF_OK;
+}
+
+static int kw_robot(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
+{
+    char shown[40];
+    (void)k; (void)ntok; (void)line_len;
+    if (!wpfp_tok_is(&tok[1], "ur5e"))
+        return wpfp_fail(ps, ps->lineno, tok[1].col, "unsupported robot '%s', expected ur5e",
+                    wpfp_tok_str(&tok[1], shown, sizeof shown));
+    memcpy(ps->plan->robot, "ur5e", 5);
+    return WPF_OK;
+}
+
+static int kw_scene(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
+{
+    (void)k; (void)ntok; (void)line_len;
+    if (tok[1].len > WPF_MAX_NAME_LEN)
+        return wpfp_fail(ps, ps->lineno, tok[1].col, "scene name too long: WPF_MAX_NAME_LEN = %d exceeded",
+                    WPF_MAX_NAME_LEN);
+    memcpy(ps->plan->scene, tok[1].s, (size_t)tok[1].len);
+    ps->plan->scene[tok[1].len] = '\0';
+    return WPF_OK;
+}
+
+static int kw_tcp(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
+{
+    (void)k; (void)ntok; (void)line_len;
+    return wpfp_parse_pose(ps, tok, 1, ps->plan->tcp_p_m, ps->plan->tcp_q_wxyz);
+}
+
+static int kw_home(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
+{
+    (void)k; (void)ntok; (void)line_len;
+    return wpfp_parse_joints(ps, tok, 1, ps->plan->home_rad);
+}
+
+static int kw_part(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
 {
     wpf_plan_t *pl = ps->plan;
+    wpf_part_pose_t pp;
+    int rc;
+    (void)k; (void)ntok; (void)line_len;
+    memset(&pp, 0, sizeof pp);
+    if ((rc = wpfp_parse_piece(ps, &tok[1], &pp.piece)) != WPF_OK) return rc;
+    if ((rc = wpfp_parse_index(ps, &tok[2], &pp.k)) != WPF_OK) return rc;
+    if ((rc = wpfp_parse_pose(ps, tok, 3, pp.p_m, pp.q_wxyz)) != WPF_OK) return rc;
+    const wpf_part_pose_t *dup = find_part(pl, pp.piece, pp.k);
+    if (dup != NULL)
+        return wpfp_fail(ps, ps->lineno, tok[2].col, "duplicate pose %c %d (first at line %d)", pp.piece, pp.k,
+                    dup->line);
+    if (pl->num_parts >= WPF_MAX_PART_POSES)
+        return wpfp_fail(ps, ps->lineno, tok[0].col, "too many part poses: WPF_MAX_PART_POSES = %d exceeded",
+                    WPF_MAX_PART_POSES);
+    pp.line = ps->lineno;
+    pl->parts[pl->num_parts++] = pp;
+    return WPF_OK;
+}
+
+static int kw_joint(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
+{
+    wpf_segment_t *s = NULL;
+    int rc;
+    (void)k; (void)ntok; (void)line_len;
+    if ((rc = new_segment(ps, &tok[0], WPF_SEG_JOINT, &s)) != WPF_OK) return rc;
+    s->first_waypoint = ps->plan->num_waypoints;
+    ps->block = BLOCK_JOINT;
+    ps->block_line = ps->lineno;
+    return WPF_OK;
+}
+
+static int kw_line(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
+{
+    wpf_segment_t *s = NULL;
+    double v;
+    int rc;
+    (void)k; (void)ntok; (void)line_len;
+    if ((rc = wpfp_parse_number(ps, &tok[1], "a speed [m/s]", &v)) != WPF_OK) return rc;
+    if (!(v > 0.0) || v > WPF_LINE_SPEED_MAX_M_S)
+        return wpfp_fail(ps, ps->lineno, tok[1].col, "line speed %.9g m/s out of range, expected 0 < v <= %g", v,
+                    WPF_LINE_SPEED_MAX_M_S);
+    if ((rc = new_segment(ps, &tok[0], WPF_SEG_LINE, &s)) != WPF_OK) return rc;
+    s->speed_m_s = v;
+    ps->block = BLOCK_LINE;
+    ps->block_line = ps->lineno;
+    ps->line_has_to = 0;
+    ps->line_has_q = 0;
+    return WPF_OK;
+}
+
+static int kw_grip(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
+{
+    wpf_segment_t *s = NULL;
+    double v[2];
+    int rc;
+    (void)k; (void)ntok; (void)line_len;
+    if ((rc = wpfp_parse_number(ps, &tok[1], "a width [m]", &v[0])) != WPF_OK) return rc;
+    if ((rc = wpfp_parse_number(ps, &tok[2], "a rotation [rad]", &v[1])) != WPF_OK) return rc;
+    if (v[0] < 0.0 || v[0] > WPF_GRIP_WIDTH_MAX_M)
+        return wpfp_fail(ps, ps->lineno, tok[1].col, "grip width %.9g m out of range, expected 0 <= w <= %g", v[0],
+                    WPF_GRIP_WIDTH_MAX_M);
+    if (fabs(v[1]) > WPF_GRIP_ROT_MAX_RAD)
+        return wpfp_fail(ps, ps->lineno, tok[2].col, "grip rotation %.9g rad out of range, expected -pi/2 <= r <= pi/2",
+                    v[1]);
+    if ((rc = new_segment(ps, &tok[0], WPF_SEG_GRIP, &s)) != WPF_OK) return rc;
+    s->width_m = v[0];
+    s->rotation_rad = v[1];
+    return WPF_OK;
+}
+
+/* event pick|place P k: the sub-keyword decides the usage, so the count is checked here. */
+static int kw_event(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
+{
+    wpf_segment_t *s = NULL;
+    char shown[40], piece;
+    int kidx, rc;
+    (void)k;
+    if (ntok < 2)
+        return wpfp_fail(ps, ps->lineno, line_len + 1, "wrong token count: expected 'event pick P k' or 'event place P k'");
+    int is_pick = wpfp_tok_is(&tok[1], "pick");
+    if (!is_pick && !wpfp_tok_is(&tok[1], "place"))
+        return wpfp_fail(ps, ps->lineno, tok[1].col, "unknown event '%s', expected pick or place",
+                    wpfp_tok_str(&tok[1], shown, sizeof shown));
+    if ((rc = wpfp_expect_count(ps, tok, ntok, line_len, 3, is_pick ? "event pick P k" : "event place P k")) != WPF_OK)
+        return rc;
+    if ((rc = wpfp_parse_piece(ps, &tok[2], &piece)) != WPF_OK) return rc;
+    if ((rc = wpfp_parse_index(ps, &tok[3], &kidx)) != WPF_OK) return rc;
+    if (find_part(ps->plan, piece, kidx) == NULL)
+        return wpfp_fail(ps, ps->lineno, tok[2].col,
+                    "event refers to undeclared pose %c %d (expected a 'part %c %d ...' line)", piece, kidx, piece,
+                    kidx);
+    if (is_pick && ps->held_piece != 0)
+        return wpfp_fail(ps, ps->lineno, tok[1].col, "pick of %c while %c is still held (picked at line %d)", piece,
+                    ps->held_piece, ps->held_line);
+    if (!is_pick && ps->held_piece != piece) {
+        if (ps->held_piece == 0)
+            return wpfp_fail(ps, ps->lineno, tok[1].col, "place of %c, but no piece is held", piece);
+        return wpfp_fail(ps, ps->lineno, tok[2].col, "place of %c, but %c is held (picked at line %d)", piece,
+                    ps->held_piece, ps->held_line);
+    }
+    if ((rc = new_segment(ps, &tok[0], is_pick ? WPF_SEG_PICK : WPF_SEG_PLACE, &s)) != WPF_OK) return rc;
+    s->piece = piece;
+    s->k = kidx;
+    if (is_pick) {
+        ps->held_piece = piece;
+        ps->held_line = ps->lineno;
+    } else {
+        ps->held_piece = 0;
+    }
+    return WPF_OK;
+}
+
+/* Keywords that are known but out of place outside a block. */
+static int kw_wpf_again(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
+{
+    (void)k; (void)ntok; (void)line_len;
+    return wpfp_fail(ps, ps->lineno, tok[0].col, "duplicate 'wpf': the version line appears once, first");
+}
+
+static int kw_end_outside(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
+{
+    (void)k; (void)ntok; (void)line_len;
+    return wpfp_fail(ps, ps->lineno, tok[0].col, "'end' without an open joint or line segment");
+}
+
+static int kw_block_line_outside(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
+{
+    (void)ntok; (void)line_len;
+    return wpfp_fail(ps, ps->lineno, tok[0].col, "'%s' outside a segment: expected 'joint' or 'line' before it", k->word);
+}
+
+/* Lines inside a joint or line block. */
+static int blk_end(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
+{
+    const wpf_segment_t *s = &ps->plan->segments[ps->plan->num_segments - 1];
+    (void)k; (void)ntok; (void)line_len;
+    if (ps->block == BLOCK_JOINT && s->num_waypoints == 0)
+        return wpfp_fail(ps, ps->lineno, tok[0].col, "expected at least one 'q' line in the joint segment opened at line %d",
+                    ps->block_line);
+    if (ps->block == BLOCK_LINE && !ps->line_has_to)
+        return wpfp_fail(ps, ps->lineno, tok[0].col, "expected 'to x y z qw qx qy qz' in the line segment opened at line %d",
+                    ps->block_line);
+    if (ps->block == BLOCK_LINE && !ps->line_has_q)
+        return wpfp_fail(ps, ps->lineno, tok[0].col, "expected 'q j1 .. j6' in the line segment opened at line %d",
+                    ps->block_line);
+    ps->block = BLOCK_NONE;
+    return WPF_OK;
+}
+
+static int blk_q(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
+{
+    wpf_plan_t *pl = ps->plan;
+    wpf_segment_t *s = &pl->segments[pl->num_segments - 1];
+    int rc;
+    (void)k; (void)ntok; (void)line_len;
+    if (ps->block == BLOCK_JOINT) {
+        if (pl->num_waypoints >= WPF_MAX_WAYPOINTS)
+            return wpfp_fail(ps, ps->lineno, tok[0].col, "too many joint waypoints: WPF_MAX_WAYPOINTS = %d exceeded",
+                        WPF_MAX_WAYPOINTS);
+        if ((rc = wpfp_parse_joints(ps, tok, 1, pl->waypoints_rad[pl->num_waypoints])) != WPF_OK) return rc;
+        pl->num_waypoints++;
+        s->num_waypoints++;
+        return WPF_OK;
+    }
+    if (!ps->line_has_to)
+        return wpfp_fail(ps, ps->lineno, tok[0].col, "expected 'to' before 'q' in the line segment opened at line %d",
+                    ps->block_line);
+    if (ps->line_has_q)
+        return wpfp_fail(ps, ps->lineno, tok[0].col,
+                    "expected 'end': a line segment takes exactly one 'q' (segment opened at line %d)", ps->block_line);
+    if ((rc = wpfp_parse_joints(ps, tok, 1, s->q_target_rad)) != WPF_OK) return rc;
+    ps->line_has_q = 1;
+    s->q_line = ps->lineno;
+    return WPF_OK;
+}
+
+static int blk_to_once(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
+{
+    (void)k; (void)ntok; (void)line_len;
+    if (ps->line_has_to)
+        return wpfp_fail(ps, ps->lineno, tok[0].col,
+                    "expected 'q' or 'end': a line segment takes exactly one 'to' (segment opened at line %d)",
+                    ps->block_line);
+    return WPF_OK;
+}
+
+static int blk_to(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
+{
+    wpf_segment_t *s = &ps->plan->segments[ps->plan->num_segments - 1];
+    int rc;
+    (void)k; (void)ntok; (void)line_len;
+    if ((rc = wpfp_parse_pose(ps, tok, 1, s->to_p_m, s->to_q_wxyz)) != WPF_OK) return rc;
+    ps->line_has_to = 1;
+    s->to_line = ps->lineno;
+    return WPF_OK;
+}
+
+#define IN_JOINT (1u << BLOCK_JOINT)
+#define IN_LINE  (1u << BLOCK_LINE)
+
+static const keyword_t block_keywords[] = {
+    {"end", IN_JOINT | IN_LINE, 0, "end", -1, NULL, blk_end},
+    {"q", IN_JOINT | IN_LINE, UR5E_DOF, "q j1 j2 j3 j4 j5 j6", -1, NULL, blk_q},
+    {"to", IN_LINE, 7, "to x y z qw qx qy qz", -1, blk_to_once, blk_to},
+};
+
+static const keyword_t top_keywords[] = {
+    {"wpf", 0, KW_HANDLER_COUNTS, NULL, -1, NULL, kw_wpf_again},
+    {"robot", 0, 1, "robot ur5e", HDR_ROBOT, check_header_once, kw_robot},
+    {"scene", 0, 1, "scene NAME", HDR_SCENE, check_header_once, kw_scene},
+    {"tcp", 0, 7, "tcp x y z qw qx qy qz", HDR_TCP, check_header_once, kw_tcp},
+    {"home", 0, UR5E_DOF, "home j1 j2 j3 j4 j5 j6", HDR_HOME, check_header_once, kw_home},
+    {"part", 0, 9, "part P k x y z qw qx qy qz", -1, check_before_segments, kw_part},
+    {"joint", 0, 0, "joint", -1, NULL, kw_joint},
+    {"line", 0, 1, "line v", -1, NULL, kw_line},
+    {"grip", 0, 2, "grip w r", -1, NULL, kw_grip},
+    {"event", 0, KW_HANDLER_COUNTS, NULL, -1, NULL, kw_event},
+    {"end", 0, KW_HANDLER_COUNTS, NULL, -1, NULL, kw_end_outside},
+    {"q", 0, KW_HANDLER_COUNTS, NULL, -1, NULL, kw_block_line_outside},
+    {"to", 0, KW_HANDLER_COUNTS, NULL, -1, NULL, kw_block_line_outside},
+};
+
+#define KW_NOT_FOUND 1   /* dispatch(): no entry for this keyword (here) */
+
+static int dispatch(parser_t *ps, const keyword_t *table, size_t n, unsigned block_bit, const token_t *tok,
+                    int ntok, int line_len)
+{
+    for (size_t i = 0; i < n; i++) {
+        const keyword_t *k = &table[i];
+        if (!wpfp_tok_is(&tok[0], k->word) || (block_bit && !(k->blocks & block_bit))) continue;
+        int rc;
+        if (k->check && (rc = k->check(ps, k, tok, ntok, line_len)) != WPF_OK) return rc;
+        if (k->values != KW_HANDLER_COUNTS &&
+            (rc = wpfp_expect_count(ps, tok, ntok, line_len, k->values, k->usage)) != WPF_OK)
+            return rc;
+        if ((rc = k->handle(ps, k, tok, ntok, line_len)) != WPF_OK) return rc;
+        if (k->header >= 0) ps->header_line[k->header] = ps->lineno;
+        return WPF_OK;
+    }
+    return KW_NOT_FOUND;
+}
+
+static int handle_line_tokens(parser_t *ps, const token_t *tok, int ntok, int line_len)
+{
     const token_t *kw = &tok[0];
     char shown[40];
     int rc;
 
     if (!ps->seen_magic) {
-        if (!tok_is(kw, "wpf"))
-            return fail(ps, ps->lineno, kw->col,
+        if (!wpfp_tok_is(kw, "wpf"))
+            return wpfp_fail(ps, ps->lineno, kw->col,
                         "expected 'wpf 1' as the first line that is not blank or a comment, got '%s'",
-                        tok_str(kw, shown, sizeof shown));
-        if ((rc = expect_count(ps, tok, ntok, line_len, 1, "wpf 1")) != WPF_OK) return rc;
-        if (!tok_is(&tok[1], "1"))
-            return fail(ps, ps->lineno, tok[1].col, "unsupported format version '%s', expected 1",
-                        tok_str(&tok[1], shown, sizeof shown));
+                        wpfp_tok_str(kw, shown, sizeof shown));
+        if ((rc = wpfp_expect_count(ps, tok, ntok, line_len, 1, "wpf 1")) != WPF_OK) return rc;
+        if (!wpfp_tok_is(&tok[1], "1"))
+            return wpfp_fail(ps, ps->lineno, tok[1].col, "unsupported format version '%s', expected 1",
+                        wpfp_tok_str(&tok[1], shown, sizeof shown));
         ps->seen_magic = 1;
         return WPF_OK;
     }
 
     /* Inside a segment block only its own lines and `end` are allowed. */
     if (ps->block != BLOCK_NONE) {
-        wpf_segment_t *s = &pl->segments[pl->num_segments - 1];
-        if (tok_is(kw, "end")) {
-            if ((rc = expect_count(ps, tok, ntok, line_len, 0, "end")) != WPF_OK) return rc;
-            if (ps->block == BLOCK_JOINT && s->num_waypoints == 0)
-                return fail(ps, ps->lineno, kw->col,
-                            "expected at least one 'q' line in the joint segment opened at line %d",
-                            ps->block_line);
-            if (ps->block == BLOCK_LINE && !ps->line_has_to)
-                return fail(ps, ps->lineno, kw->col,
-                            "expected 'to x y z qw qx qy qz' in the line segment opened at line %d",
-                            ps->block_line);
-            if (ps->block == BLOCK_LINE && !ps->line_has_q)
-                return fail(ps, ps->lineno, kw->col,
-                            "expected 'q j1 .. j6' in the line segment opened at line %d",
-                            ps->block_line);
-            ps->block = BLOCK_NONE;
-            return WPF_OK;
-        }
-        if (tok_is(kw, "q")) {
-            if ((rc = expect_count(ps, tok, ntok, line_len, UR5E_DOF, "q j1 j2 j3 j4 j5 j6")) != WPF_OK)
-                return rc;
-            if (ps->block == BLOCK_JOINT) {
-                if (pl->num_waypoints >= WPF_MAX_WAYPOINTS)
-                    return fail(ps, ps->lineno, kw->col,
-                                "too many joint waypoints: WPF_MAX_WAYPOINTS = %d exceeded",
-                                WPF_MAX_WAYPOINTS);
-                if ((rc = parse_joints(ps, tok, 1, pl->waypoints_rad[pl->num_waypoints])) != WPF_OK)
-                    return rc;
-                pl->num_waypoints++;
-                s->num_waypoints++;
-                return WPF_OK;
-            }
-            if (!ps->line_has_to)
-                return fail(ps, ps->lineno, kw->col,
-                            "expected 'to' before 'q' in the line segment opened at line %d",
-                            ps->block_line);
-            if (ps->line_has_q)
-                return fail(ps, ps->lineno, kw->col,
-                            "expected 'end': a line segment takes exactly one 'q' (segment opened at line %d)",
-                            ps->block_line);
-            if ((rc = parse_joints(ps, tok, 1, s->q_target_rad)) != WPF_OK) return rc;
-            ps->line_has_q = 1;
-            s->q_line = ps->lineno;
-            return WPF_OK;
-        }
-        if (tok_is(kw, "to") && ps->block == BLOCK_LINE) {
-            if (ps->line_has_to)
-                return fail(ps, ps->lineno, kw->col,
-                            "expected 'q' or 'end': a line segment takes exactly one 'to' (segment opened at line %d)",
-                            ps->block_line);
-            if ((rc = expect_count(ps, tok, ntok, line_len, 7, "to x y z qw qx qy qz")) != WPF_OK)
-                return rc;
-            if ((rc = parse_pose(ps, tok, 1, s->to_p_m, s->to_q_wxyz)) != WPF_OK) return rc;
-            ps->line_has_to = 1;
-            s->to_line = ps->lineno;
-            return WPF_OK;
-        }
-        return fail(ps, ps->lineno, kw->col, "expected %s inside the %s segment opened at line %d, got '%s'",
+        rc = dispatch(ps, block_keywords, sizeof block_keywords / sizeof block_keywords[0], 1u << ps->block, tok,
+                      ntok, line_len);
+        if (rc != KW_NOT_FOUND) return rc;
+        return wpfp_fail(ps, ps->lineno, kw->col, "expected %s inside the %s segment opened at line %d, got '%s'",
                     ps->block == BLOCK_JOINT ? "'q' or 'end'" : "'to', 'q' or 'end'",
                     ps->block == BLOCK_JOINT ? "joint" : "line", ps->block_line,
-                    tok_str(kw, shown, sizeof shown));
+                    wpfp_tok_str(kw, shown, sizeof shown));
     }
 
-    if (tok_is(kw, "wpf"))
-        return fail(ps, ps->lineno, kw->col, "duplicate 'wpf': the version line appears once, first");
-
-    if (tok_is(kw, "robot")) {
-        if (ps->seen_robot)
-            return fail(ps, ps->lineno, kw->col, "duplicate 'robot' (first at line %d)", ps->robot_line);
-        if (pl->num_segments > 0)
-            return fail(ps, ps->lineno, kw->col, "'robot' must come before the first segment");
-        if ((rc = expect_count(ps, tok, ntok, line_len, 1, "robot ur5e")) != WPF_OK) return rc;
-        if (!tok_is(&tok[1], "ur5e"))
-            return fail(ps, ps->lineno, tok[1].col, "unsupported robot '%s', expected ur5e",
-                        tok_str(&tok[1], shown, sizeof shown));
-        memcpy(pl->robot, "ur5e", 5);
-        ps->seen_robot = 1;
-        ps->robot_line = ps->lineno;
-        return WPF_OK;
-    }
-    if (tok_is(kw, "scene")) {
-        if (ps->seen_scene)
-            return fail(ps, ps->lineno, kw->col, "duplicate 'scene' (first at line %d)", ps->scene_line);
-        if (pl->num_segments > 0)
-            return fail(ps, ps->lineno, kw->col, "'scene' must come before the first segment");
-        if ((rc = expect_count(ps, tok, ntok, line_len, 1, "scene NAME")) != WPF_OK) return rc;
-        if (tok[1].len > WPF_MAX_NAME_LEN)
-            return fail(ps, ps->lineno, tok[1].col, "scene name too long: WPF_MAX_NAME_LEN = %d exceeded",
-                        WPF_MAX_NAME_LEN);
-        memcpy(pl->scene, tok[1].s, (size_t)tok[1].len);
-        pl->scene[tok[1].len] = '\0';
-        ps->seen_scene = 1;
-        ps->scene_line = ps->lineno;
-        return WPF_OK;
-    }
-    if (tok_is(kw, "tcp")) {
-        if (ps->seen_tcp)
-            return fail(ps, ps->lineno, kw->col, "duplicate 'tcp' (first at line %d)", ps->tcp_line);
-        if (pl->num_segments > 0)
-            return fail(ps, ps->lineno, kw->col, "'tcp' must come before the first segment");
-        if ((rc = expect_count(ps, tok, ntok, line_len, 7, "tcp x y z qw qx qy qz")) != WPF_OK) return rc;
-        if ((rc = parse_pose(ps, tok, 1, pl->tcp_p_m, pl->tcp_q_wxyz)) != WPF_OK) return rc;
-        ps->seen_tcp = 1;
-        ps->tcp_line = ps->lineno;
-        return WPF_OK;
-    }
-    if (tok_is(kw, "home")) {
-        if (ps->seen_home)
-            return fail(ps, ps->lineno, kw->col, "duplicate 'home' (first at line %d)", ps->home_line);
-        if (pl->num_segments > 0)
-            return fail(ps, ps->lineno, kw->col, "'home' must come before the first segment");
-        if ((rc = expect_count(ps, tok, ntok, line_len, UR5E_DOF, "home j1 j2 j3 j4 j5 j6")) != WPF_OK)
-            return rc;
-        if ((rc = parse_joints(ps, tok, 1, pl->home_rad)) != WPF_OK) return rc;
-        ps->seen_home = 1;
-        ps->home_line = ps->lineno;
-        return WPF_OK;
-    }
-    if (tok_is(kw, "part")) {
-        if (pl->num_segments > 0)
-            return fail(ps, ps->lineno, kw->col, "part lines must come before the first segment (line %d)",
-                        pl->segments[0].line);
-        if ((rc = expect_count(ps, tok, ntok, line_len, 9, "part P k x y z qw qx qy qz")) != WPF_OK)
-            return rc;
-        wpf_part_pose_t pp;
-        memset(&pp, 0, sizeof pp);
-        if ((rc = parse_piece(ps, &tok[1], &pp.piece)) != WPF_OK) return rc;
-        if ((rc = parse_index(ps, &tok[2], &pp.k)) != WPF_OK) return rc;
-        if ((rc = parse_pose(ps, tok, 3, pp.p_m, pp.q_wxyz)) != WPF_OK) return rc;
-        const wpf_part_pose_t *dup = find_part(pl, pp.piece, pp.k);
-        if (dup != NULL)
-            return fail(ps, ps->lineno, tok[2].col, "duplicate pose %c %d (first at line %d)", pp.piece,
-                        pp.k, dup->line);
-        if (pl->num_parts >= WPF_MAX_PART_POSES)
-            return fail(ps, ps->lineno, kw->col, "too many part poses: WPF_MAX_PART_POSES = %d exceeded",
-                        WPF_MAX_PART_POSES);
-        pp.line = ps->lineno;
-        pl->parts[pl->num_parts++] = pp;
-        return WPF_OK;
-    }
-
-    wpf_segment_t *s = NULL;
-    if (tok_is(kw, "joint")) {
-        if ((rc = expect_count(ps, tok, ntok, line_len, 0, "joint")) != WPF_OK) return rc;
-        if ((rc = new_segment(ps, kw, WPF_SEG_JOINT, &s)) != WPF_OK) return rc;
-        s->first_waypoint = pl->num_waypoints;
-        ps->block = BLOCK_JOINT;
-        ps->block_line = ps->lineno;
-        return WPF_OK;
-    }
-    if (tok_is(kw, "line")) {
-        double v;
-        if ((rc = expect_count(ps, tok, ntok, line_len, 1, "line v")) != WPF_OK) return rc;
-        if ((rc = parse_number(ps, &tok[1], "a speed [m/s]", &v)) != WPF_OK) return rc;
-        if (!(v > 0.0) || v > WPF_LINE_SPEED_MAX_M_S)
-            return fail(ps, ps->lineno, tok[1].col, "line speed %.9g m/s out of range, expected 0 < v <= %g",
-                        v, WPF_LINE_SPEED_MAX_M_S);
-        if ((rc = new_segment(ps, kw, WPF_SEG_LINE, &s)) != WPF_OK) return rc;
-        s->speed_m_s = v;
-        ps->block = BLOCK_LINE;
-        ps->block_line = ps->lineno;
-        ps->line_has_to = 0;
-        ps->line_has_q = 0;
-        return WPF_OK;
-    }
-    if (tok_is(kw, "grip")) {
-        double v[2];
-        if ((rc = expect_count(ps, tok, ntok, line_len, 2, "grip w r")) != WPF_OK) return rc;
-        if ((rc = parse_number(ps, &tok[1], "a width [m]", &v[0])) != WPF_OK) return rc;
-        if ((rc = parse_number(ps, &tok[2], "a rotation [rad]", &v[1])) != WPF_OK) return rc;
-        if (v[0] < 0.0 || v[0] > WPF_GRIP_WIDTH_MAX_M)
-            return fail(ps, ps->lineno, tok[1].col, "grip width %.9g m out of range, expected 0 <= w <= %g",
-                        v[0], WPF_GRIP_WIDTH_MAX_M);
-        if (fabs(v[1]) > WPF_GRIP_ROT_MAX_RAD)
-            return fail(ps, ps->lineno, tok[2].col,
-                        "grip rotation %.9g rad out of range, expected -pi/2 <= r <= pi/2", v[1]);
-        if ((rc = new_segment(ps, kw, WPF_SEG_GRIP, &s)) != WPF_OK) return rc;
-        s->width_m = v[0];
-        s->rotation_rad = v[1];
-        return WPF_OK;
-    }
-    if (tok_is(kw, "event")) {
-        char piece;
-        int k;
-        if (ntok < 2)
-            return fail(ps, ps->lineno, line_len + 1,
-                        "wrong token count: expected 'event pick P k' or 'event place P k'");
-        int is_pick = tok_is(&tok[1], "pick");
-        if (!is_pick && !tok_is(&tok[1], "place"))
-            return fail(ps, ps->lineno, tok[1].col, "unknown event '%s', expected pick or place",
-                        tok_str(&tok[1], shown, sizeof shown));
-        if ((rc = expect_count(ps, tok, ntok, line_len, 3, is_pick ? "event pick P k" : "event place P k")) !=
-            WPF_OK)
-            return rc;
-        if ((rc = parse_piece(ps, &tok[2], &piece)) != WPF_OK) return rc;
-        if ((rc = parse_index(ps, &tok[3], &k)) != WPF_OK) return rc;
-        if (find_part(pl, piece, k) == NULL)
-            return fail(ps, ps->lineno, tok[2].col,
-                        "event refers to undeclared pose %c %d (expected a 'part %c %d ...' line)", piece,
-                        k, piece, k);
-        if (is_pick && ps->held_piece != 0)
-            return fail(ps, ps->lineno, tok[1].col, "pick of %c while %c is still held (picked at line %d)",
-                        piece, ps->held_piece, ps->held_line);
-        if (!is_pick && ps->held_piece != piece) {
-            if (ps->held_piece == 0)
-                return fail(ps, ps->lineno, tok[1].col, "place of %c, but no piece is held", piece);
-            return fail(ps, ps->lineno, tok[2].col, "place of %c, but %c is held (picked at line %d)", piece,
-                        ps->held_piece, ps->held_line);
-        }
-        if ((rc = new_segment(ps, kw, is_pick ? WPF_SEG_PICK : WPF_SEG_PLACE, &s)) != WPF_OK) return rc;
-        s->piece = piece;
-        s->k = k;
-        if (is_pick) {
-            ps->held_piece = piece;
-            ps->held_line = ps->lineno;
-        } else {
-            ps->held_piece = 0;
-        }
-        return WPF_OK;
-    }
-    if (tok_is(kw, "end"))
-        return fail(ps, ps->lineno, kw->col, "'end' without an open joint or line segment");
-    if (tok_is(kw, "q") || tok_is(kw, "to"))
-        return fail(ps, ps->lineno, kw->col, "'%s' outside a segment: expected 'joint' or 'line' before it",
-                    tok_str(kw, shown, sizeof shown));
-    return fail(ps, ps->lineno, kw->col,
+    rc = dispatch(ps, top_keywords, sizeof top_keywords / sizeof top_keywords[0], 0, tok, ntok, line_len);
+    if (rc != KW_NOT_FOUND) return rc;
+    return wpfp_fail(ps, ps->lineno, kw->col,
                 "unknown keyword '%s', expected one of robot scene tcp home part joint line grip event",
-                tok_str(kw, shown, sizeof shown));
+                wpfp_tok_str(kw, shown, sizeof shown));
 }
 
 /* Split one line (without its newline) into tokens and handle it. */
@@ -505,7 +418,7 @@ static int parse_line(parser_t *ps, const char *line, int len)
             break;
         }
         if ((c < 0x20 && c != '\t') || c == 0x7f)
-            return fail(ps, ps->lineno, i + 1, "invalid character 0x%02x, expected text (tokens separated by spaces or tabs)", c);
+            return wpfp_fail(ps, ps->lineno, i + 1, "invalid character 0x%02x, expected text (tokens separated by spaces or tabs)", c);
     }
     int i = 0;
     while (i < content_len) {
@@ -546,19 +459,19 @@ static int parser_finish(parser_t *ps, int eof_line)
 {
     wpf_plan_t *pl = ps->plan;
     pl->num_lines = eof_line - 1;
-    if (!ps->seen_magic) return fail(ps, eof_line, 1, "expected 'wpf 1', got end of file");
+    if (!ps->seen_magic) return wpfp_fail(ps, eof_line, 1, "expected 'wpf 1', got end of file");
     if (ps->block != BLOCK_NONE)
-        return fail(ps, eof_line, 1, "missing 'end' for the %s segment opened at line %d (end of file)",
+        return wpfp_fail(ps, eof_line, 1, "missing 'end' for the %s segment opened at line %d (end of file)",
                     ps->block == BLOCK_JOINT ? "joint" : "line", ps->block_line);
-    if (!ps->seen_robot) return fail(ps, eof_line, 1, "missing 'robot ur5e' (end of file)");
-    if (!ps->seen_tcp) return fail(ps, eof_line, 1, "missing 'tcp x y z qw qx qy qz' (end of file)");
-    if (!ps->seen_home) return fail(ps, eof_line, 1, "missing 'home j1 .. j6' (end of file)");
+    if (!ps->header_line[HDR_ROBOT]) return wpfp_fail(ps, eof_line, 1, "missing 'robot ur5e' (end of file)");
+    if (!ps->header_line[HDR_TCP]) return wpfp_fail(ps, eof_line, 1, "missing 'tcp x y z qw qx qy qz' (end of file)");
+    if (!ps->header_line[HDR_HOME]) return wpfp_fail(ps, eof_line, 1, "missing 'home j1 .. j6' (end of file)");
     /* Each piece's poses are numbered 0..max without gaps: 0 is the start, max the goal. */
     for (int i = 0; i < pl->num_parts; i++) {
         const wpf_part_pose_t *pp = &pl->parts[i];
         for (int k = 0; k < pp->k; k++) {
             if (find_part(pl, pp->piece, k) == NULL)
-                return fail(ps, pp->line, 1, "pose %c %d declared but pose %c %d missing (expected indices 0..%d)",
+                return wpfp_fail(ps, pp->line, 1, "pose %c %d declared but pose %c %d missing (expected indices 0..%d)",
                             pp->piece, pp->k, pp->piece, k, pp->k);
         }
     }
@@ -578,7 +491,7 @@ int wpf_parse_buffer(const char *text, size_t len, wpf_plan_t *plan, wpf_error_t
         lineno++;
         ps.lineno = lineno;
         if (n > WPF_MAX_LINE_LEN)
-            return fail(&ps, lineno, WPF_MAX_LINE_LEN + 1, "line too long: WPF_MAX_LINE_LEN = %d exceeded",
+            return wpfp_fail(&ps, lineno, WPF_MAX_LINE_LEN + 1, "line too long: WPF_MAX_LINE_LEN = %d exceeded",
                         WPF_MAX_LINE_LEN);
         int rc = parse_line(&ps, text + start, (int)n);
         if (rc != WPF_OK) return rc;
@@ -612,7 +525,7 @@ int wpf_parse_file(const char *path, wpf_plan_t *plan, wpf_error_t *err)
         lineno++;
         ps.lineno = lineno;
         if (too_long) {
-            rc = fail(&ps, lineno, WPF_MAX_LINE_LEN + 1, "line too long: WPF_MAX_LINE_LEN = %d exceeded",
+            rc = wpfp_fail(&ps, lineno, WPF_MAX_LINE_LEN + 1, "line too long: WPF_MAX_LINE_LEN = %d exceeded",
                       WPF_MAX_LINE_LEN);
             break;
         }

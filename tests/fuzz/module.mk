@@ -21,7 +21,7 @@ FUZZ_TARGETS ?= wpf scene can
 
 FUZZ_KIN_SRCS := $(wildcard common/kin/*.c) $(wildcard common/soma/*.c)
 
-FUZZ_WPF_SRCS   := tests/fuzz/fuzz_wpf.c common/wpf/wpf_parse.c common/wpf/wpf_kin.c $(FUZZ_KIN_SRCS)
+FUZZ_WPF_SRCS   := tests/fuzz/fuzz_wpf.c common/wpf/wpf_parse.c common/wpf/wpf_values.c common/wpf/wpf_kin.c $(FUZZ_KIN_SRCS)
 FUZZ_SCENE_SRCS := tests/fuzz/fuzz_scene.cpp common/scene/scene.cpp common/scene/scene_geom.cpp $(FUZZ_KIN_SRCS)
 FUZZ_CAN_SRCS   := tests/fuzz/fuzz_can.c msgs/can/ur5e_can.c
 
