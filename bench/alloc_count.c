@@ -17,8 +17,8 @@
  * ("other_threads_after_first_sleep": after some thread's first sleep; otherwise
  * in before_first_sleep).
  *
- * At exit (destructor) the counts go to $ALLOC_COUNT_OUT as JSON (FILE.tmp,
- * then renamed); with ALLOC_COUNT_OUT unset, to stderr. Allocation calls:
+ * At exit (destructor) the counts go to $ALLOC_COUNT_OUT as JSON (written
+ * atomically by common/io/atomic_file.c, which allocates nothing); with ALLOC_COUNT_OUT unset, to stderr. Allocation calls:
  * malloc, calloc, realloc, posix_memalign, aligned_alloc, memalign, valloc,
  * pvalloc; frees: free of a non-NULL pointer (realloc(p, 0) is an allocation
  * call). Thread-local state is initial-exec TLS (static TLS of a preloaded
@@ -34,6 +34,8 @@
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
+
+#include "io/atomic_file.h"
 
 extern void *__libc_malloc(size_t n);
 extern void *__libc_calloc(size_t n, size_t m);
@@ -195,24 +197,10 @@ __attribute__((destructor)) static void alloc_count_report(void)
         (void)put(2, buf);
         return;
     }
-    char tmp[4096];
-    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp) {
-        (void)put(2, "alloc_count.so: ALLOC_COUNT_OUT: path too long\n");
-        return;
-    }
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) {
-        (void)put(2, "alloc_count.so: cannot create ALLOC_COUNT_OUT.tmp: ");
-        (void)put(2, strerror(errno));
-        (void)put(2, "\n");
-        return;
-    }
-    int bad = put(fd, buf) != 0;
-    if (close(fd) != 0) bad = 1;
-    if (bad || rename(tmp, path) != 0) {
+    static char msg[ATOMIC_FILE_MSG_LEN];   /* atomic_file: no heap, no stdio */
+    if (atomic_file_write_all(path, buf, strlen(buf), 0, msg, sizeof msg) != 0) {
         (void)put(2, "alloc_count.so: writing ALLOC_COUNT_OUT failed: ");
-        (void)put(2, strerror(errno));
+        (void)put(2, msg);
         (void)put(2, "\n");
-        unlink(tmp);
     }
 }

@@ -32,7 +32,12 @@ $(BENCH_BIN)/exec_bench: $(call objs,$(BENCH_EXEC_SRCS)) $(EXEC_LINK_LIBS)
 # malloc; ASan would own it): the control then still runs in a SAN=1 build.
 BENCH_ALLOC_SRCS := bench/alloc_count.c bench/alloc_probe.c
 $(call objs,$(BENCH_ALLOC_SRCS)): EXTRA_CFLAGS := -fPIC -fno-sanitize=all -pthread
-$(BENCH_BIN)/alloc_count.so: $(call objs,bench/alloc_count.c)
+# The atomic writer goes into the shared object compiled as PIC, apart from libio's.
+BENCH_ALLOC_IO_OBJ := $(OBJ)/bench/pic/common/io/atomic_file.c.o
+$(BENCH_ALLOC_IO_OBJ): common/io/atomic_file.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS_BASE) $(CFLAGS_BASE) -fPIC -fno-sanitize=all -c $< -o $@
+$(BENCH_BIN)/alloc_count.so: $(call objs,bench/alloc_count.c) $(BENCH_ALLOC_IO_OBJ)
 	@mkdir -p $(dir $@)
 	$(CC) -shared -o $@ $^ -ldl
 $(BENCH_BIN)/alloc_probe: $(call objs,bench/alloc_probe.c)

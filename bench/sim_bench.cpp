@@ -23,6 +23,7 @@
 #include <cstring>
 #include <string>
 
+#include "io/atomic_file.h"
 #include "scene/scene.hpp"
 #include "sim/sim_world.hpp"
 
@@ -187,13 +188,14 @@ int main(int argc, char **argv)
     const bool held_after = w.gripper().held_piece == pi;
     const double piece_z = w.piece_pose(pi).translation().z();
 
+    // With --json the text is gathered in memory, then written atomically.
     FILE *f = stdout;
-    std::string tmp;
+    char *json = nullptr;
+    size_t json_len = 0;
     if (!json_path.empty()) {
-        tmp = json_path + ".tmp";
-        f = std::fopen(tmp.c_str(), "w");
+        f = open_memstream(&json, &json_len);
         if (!f) {
-            std::perror(("sim_bench: " + tmp).c_str());
+            std::perror("sim_bench: open_memstream");
             return 1;
         }
     }
@@ -206,9 +208,15 @@ int main(int argc, char **argv)
     print_phase(f, "grasp", grasp, true);
     std::fprintf(f, "  }\n}\n");
     if (f != stdout) {
-        if (std::fflush(f) != 0 || std::ferror(f) || std::fclose(f) != 0 || std::rename(tmp.c_str(), json_path.c_str()) != 0) {
-            std::perror(("sim_bench: writing " + json_path).c_str());
-            std::remove(tmp.c_str());
+        char msg[ATOMIC_FILE_MSG_LEN];
+        const bool formatted = !std::ferror(f);
+        const bool closed = std::fclose(f) == 0;   // json and json_len are set from here on
+        const bool written = formatted && closed &&
+                             atomic_file_write_all(json_path.c_str(), json, json_len, 0, msg, sizeof msg) == 0;
+        std::free(json);
+        if (!written) {
+            std::fprintf(stderr, "sim_bench: writing %s: %s\n", json_path.c_str(),
+                         formatted && closed ? msg : "formatting the report failed");
             return 1;
         }
     }

@@ -1,6 +1,8 @@
 /* Flight recorder ring buffer. */
 #include "recorder.h"
 
+#include "io/atomic_file.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <stdarg.h>
@@ -66,21 +68,15 @@ static void out_printf(dump_out_t *o, const char *fmt, ...)
 
 int recorder_dump(const recorder_t *r, const char *path, const char *reason)
 {
-    char tmp[4096];
-    int n = snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    if (n < 0 || (size_t)n >= sizeof tmp) {
-        errno = ENAMETOOLONG;
-        fprintf(stderr, "executive: flight recorder path too long: %s\n", path);
+    static atomic_file_t af;   /* 4.5 KB and */
+    static dump_out_t o;       /* 8 KB: not on the loop's stack */
+    if (atomic_file_begin(&af, path, 0) != 0) {
+        fprintf(stderr, "executive: flight recorder: %s\n", af.msg);
         return -1;
     }
-    static dump_out_t o;   /* 8 KB: not on the loop's stack */
     o.len = 0;
     o.err = 0;
-    o.fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (o.fd < 0) {
-        fprintf(stderr, "executive: flight recorder: cannot create %s: %s\n", tmp, strerror(errno));
-        return -1;
-    }
+    o.fd = atomic_file_fd(&af);
     out_printf(&o, "# executive flight recorder: last %d ticks, oldest first\n# reason: %s\n", r->count,
                reason ? reason : "-");
     out_printf(&o, "# tick t_ns state segment fb_counter fb_fresh grip_status q_cmd[6] qd_cmd[6] q_meas[6] "
@@ -96,13 +92,10 @@ int recorder_dump(const recorder_t *r, const char *path, const char *reason)
                    e->tracking_rot_rad);
     }
     out_flush(&o);
-    int err = o.err;
-    if (err == 0 && fsync(o.fd) != 0) err = errno;
-    if (close(o.fd) != 0 && err == 0) err = errno;
-    if (err == 0 && rename(tmp, path) != 0) err = errno;
-    if (err != 0) {
-        fprintf(stderr, "executive: flight recorder: writing %s: %s\n", path, strerror(err));
-        unlink(tmp);
+    if (o.err != 0) atomic_file_fail(&af, o.err, "write");
+    if (atomic_file_commit(&af) != 0) {
+        const int err = errno;
+        fprintf(stderr, "executive: flight recorder: %s\n", af.msg);
         errno = err;
         return -1;
     }

@@ -14,6 +14,8 @@
 #include "task.hpp"
 #include "task_detail.hpp"
 
+#include "io/atomic_file.h"
+
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateValidityChecker.h>
@@ -180,17 +182,9 @@ bool write_stats_json(const std::string &path, const RunFacts &f, const plan::Mo
     // time_by_category_s.collision the whole collision-checking time.
     std::snprintf(b, sizeof b, "%.6g", p.collision_in_shortcut_s);
     j += std::string("  \"collision_in_shortcut_s\": ") + b + "\n}\n";
-    const std::string tmp = path + ".tmp." + std::to_string((long)getpid());
-    FILE *fp = std::fopen(tmp.c_str(), "w");
-    if (!fp) {
-        std::fprintf(stderr, "planner: --stats-json: %s: %s\n", tmp.c_str(), std::strerror(errno));
-        return false;
-    }
-    const bool wrote = std::fwrite(j.data(), 1, j.size(), fp) == j.size();
-    const bool closed = std::fclose(fp) == 0;
-    if (!wrote || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
-        std::fprintf(stderr, "planner: --stats-json: writing %s: %s\n", path.c_str(), std::strerror(errno));
-        std::remove(tmp.c_str());
+    char msg[ATOMIC_FILE_MSG_LEN];
+    if (atomic_file_write_all(path.c_str(), j.data(), j.size(), 0, msg, sizeof msg) != 0) {
+        std::fprintf(stderr, "planner: --stats-json: %s\n", msg);
         return false;
     }
     return true;

@@ -14,7 +14,7 @@ $(LIB_PLANMOTION): $(call objs,$(PLANNER_MOTION_SRCS))
 	@mkdir -p $(dir $@)
 	$(AR) rcs $@ $^
 
-$(PLANNER_BIN): $(call objs,$(PLANNER_MAIN_SRCS)) $(LIB_PLANMOTION) $(LIB_PLANTASK) $(LIB_WPFW) $(LIB_SCENE) $(LIB_KIN)
+$(PLANNER_BIN): $(call objs,$(PLANNER_MAIN_SRCS)) $(LIB_PLANMOTION) $(LIB_PLANTASK) $(LIB_WPFW) $(LIB_SCENE) $(LIB_KIN) $(LIB_IO)
 	@mkdir -p $(dir $@)
 	$(CXX) $(LDSAN) -o $@ $^ $(call pc_libs,ompl ccd yaml-cpp) -lm
 

@@ -19,7 +19,7 @@ $(LIB_SIM): $(call objs,$(SIM_LIB_SRCS))
 	$(AR) rcs $@ $^
 
 # What a program linking the world needs, in link order.
-SIM_WORLD_LIBS := $(LIB_SIM) $(LIB_SCENE) $(LIB_KIN) $(LIB_CANPROTO)
+SIM_WORLD_LIBS := $(LIB_SIM) $(LIB_SCENE) $(LIB_KIN) $(LIB_CANPROTO) $(LIB_IO)
 SIM_WORLD_LDLIBS := $(call pc_libs,ode yaml-cpp) -lm
 
 $(BIN)/sim: $(call objs,$(SIM_MAIN_SRCS)) $(SIM_WORLD_LIBS)

@@ -1,5 +1,7 @@
 #include "sim_report.hpp"
 
+#include "io/atomic_file.h"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -154,32 +156,8 @@ std::string report_json(World &w, const ReportInfo &info)
 
 std::string write_file_atomic(const std::string &path, const std::string &text)
 {
-    const std::string tmp = path + ".tmp." + std::to_string((long)getpid());
-    FILE *f = fopen(tmp.c_str(), "w");
-    if (!f) return tmp + ": fopen: " + strerror(errno);
-    const size_t n = fwrite(text.data(), 1, text.size(), f);
-    if (n != text.size()) {
-        const std::string err = tmp + ": fwrite: " + strerror(errno);
-        fclose(f);
-        unlink(tmp.c_str());
-        return err;
-    }
-    if (fflush(f) != 0 || fsync(fileno(f)) != 0) {
-        const std::string err = tmp + ": flush: " + strerror(errno);
-        fclose(f);
-        unlink(tmp.c_str());
-        return err;
-    }
-    if (fclose(f) != 0) {
-        const std::string err = tmp + ": fclose: " + strerror(errno);
-        unlink(tmp.c_str());
-        return err;
-    }
-    if (rename(tmp.c_str(), path.c_str()) != 0) {
-        const std::string err = path + ": rename from " + tmp + ": " + strerror(errno);
-        unlink(tmp.c_str());
-        return err;
-    }
+    char msg[ATOMIC_FILE_MSG_LEN];
+    if (atomic_file_write_all(path.c_str(), text.data(), text.size(), 0, msg, sizeof msg) != 0) return msg;
     return "";
 }
 

@@ -34,11 +34,12 @@ struct ReportInfo {
 // The report as JSON text.
 std::string report_json(World &world, const ReportInfo &info);
 
-// Writes report_json to path through path.tmp.PID + rename. Returns "" or an
+// Writes report_json to path atomically (write_file_atomic). Returns "" or an
 // error message naming the file and the failing call.
 std::string write_report(World &world, const ReportInfo &info, const std::string &path);
 
-// Writes text to path atomically (temp file in the same directory + rename).
+// Writes text to path atomically (common/io/atomic_file.h: a temporary file
+// beside it, fsync, rename). Returns "" or the error message.
 std::string write_file_atomic(const std::string &path, const std::string &text);
 
 }  // namespace sim

@@ -43,7 +43,7 @@ VIZ_GRAPH_SRCS := tools/viz/task_graph_dump.cpp
 $(call objs,$(VIZ_GRAPH_SRCS)): EXTRA_CXXFLAGS := $(call pc_cflags,eigen3 ccd yaml-cpp)
 $(call objs,$(VIZ_GRAPH_SRCS)): EXTRA_CPPFLAGS := -I.
 
-$(VIZ_GRAPH_DUMP): $(call objs,$(VIZ_GRAPH_SRCS)) $(LIB_PLANTASK) $(LIB_SCENE) $(LIB_KIN)
+$(VIZ_GRAPH_DUMP): $(call objs,$(VIZ_GRAPH_SRCS)) $(LIB_PLANTASK) $(LIB_SCENE) $(LIB_KIN) $(LIB_IO)
 	@mkdir -p $(dir $@)
 	$(CXX) $(LDSAN) -o $@ $^ $(call pc_libs,ccd yaml-cpp) -lm
 

@@ -12,10 +12,7 @@
 #include <string>
 #include <vector>
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <libgen.h>
-#include <unistd.h>
+#include "io/atomic_file.h"
 
 namespace wpf {
 namespace {
@@ -129,11 +126,6 @@ void piece_index(std::string &out, char piece, int k)
     out += std::to_string(k);
 }
 
-[[noreturn]] void io_fail(const std::string &what, const std::string &path, int err)
-{
-    throw std::runtime_error(path + ": " + what + ": " + std::strerror(err));
-}
-
 }  // namespace
 
 Eigen::Isometry3d pose_from(const double p_m[3], const double q_wxyz[4])
@@ -216,50 +208,11 @@ void write_plan(const std::string &path, const Plan &plan)
 {
     const std::string text = format_plan(plan);   // throws before any file is touched
 
-    // The temporary file lives in the target's directory so that rename() is atomic.
-    std::string tmpl = path + ".tmp.XXXXXX";
-    std::vector<char> tmp(tmpl.begin(), tmpl.end());
-    tmp.push_back('\0');
-    int fd = mkstemp(tmp.data());
-    if (fd < 0) io_fail("cannot create temporary file", tmpl, errno);
-    const std::string tmp_path(tmp.data());
-    auto cleanup_fail = [&](const char *what) {
-        int e = errno;
-        if (fd >= 0) close(fd);
-        unlink(tmp_path.c_str());
-        io_fail(what, tmp_path, e);
-    };
-    size_t off = 0;
-    while (off < text.size()) {
-        ssize_t n = ::write(fd, text.data() + off, text.size() - off);
-        if (n < 0) {
-            if (errno == EINTR) continue;
-            cleanup_fail("write");
-        }
-        off += static_cast<size_t>(n);
-    }
-    if (fchmod(fd, 0644) != 0) cleanup_fail("fchmod");
-    if (fsync(fd) != 0) cleanup_fail("fsync");
-    if (close(fd) != 0) {
-        fd = -1;
-        cleanup_fail("close");
-    }
-    fd = -1;
-    if (std::rename(tmp_path.c_str(), path.c_str()) != 0) cleanup_fail("rename to the plan path");
-
-    // Make the rename itself durable.
-    std::vector<char> dir(path.begin(), path.end());
-    dir.push_back('\0');
-    const char *dname = dirname(dir.data());
-    int dfd = open(dname, O_RDONLY | O_DIRECTORY);
-    if (dfd >= 0) {
-        if (fsync(dfd) != 0) {
-            int e = errno;
-            close(dfd);
-            io_fail("fsync of directory", dname, e);
-        }
-        close(dfd);
-    }
+    // Durable: the plan is what the executive will run, so the rename is
+    // fsync'ed in its directory as well.
+    char msg[ATOMIC_FILE_MSG_LEN];
+    if (atomic_file_write_all(path.c_str(), text.data(), text.size(), ATOMIC_FILE_SYNC_DIR, msg, sizeof msg) != 0)
+        throw std::runtime_error(msg);
 }
 
 }  // namespace wpf

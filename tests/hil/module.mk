@@ -3,7 +3,7 @@
 HIL_PLANGEN := $(BUILD)/tests/hil/make_one_piece_plan
 $(call objs,tests/hil/make_one_piece_plan.cpp): EXTRA_CXXFLAGS := $(call pc_cflags,eigen3)
 
-$(HIL_PLANGEN): $(call objs,tests/hil/make_one_piece_plan.cpp) $(LIB_WPFW) $(LIB_SCENE) $(LIB_KIN)
+$(HIL_PLANGEN): $(call objs,tests/hil/make_one_piece_plan.cpp) $(LIB_WPFW) $(LIB_SCENE) $(LIB_KIN) $(LIB_IO)
 	@mkdir -p $(dir $@)
 	$(CXX) $(LDSAN) -o $@ $^ $(call pc_libs,yaml-cpp) -lm
 

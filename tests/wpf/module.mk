@@ -5,7 +5,7 @@ WPF_TEST_BIN  := $(BUILD)/tests/wpf/test_wpf_roundtrip
 
 $(call objs,$(WPF_TEST_SRCS)): EXTRA_CXXFLAGS := $(call pc_cflags,eigen3)
 
-$(WPF_TEST_BIN): $(call objs,$(WPF_TEST_SRCS)) $(LIB_WPFW) $(LIB_WPF) $(LIB_KIN)
+$(WPF_TEST_BIN): $(call objs,$(WPF_TEST_SRCS)) $(LIB_WPFW) $(LIB_WPF) $(LIB_KIN) $(LIB_IO)
 	@mkdir -p $(dir $@)
 	$(CXX) $(LDSAN) -o $@ $^ -lm
 

@@ -28,7 +28,7 @@
  * hex IDs or ranges, e.g. 0x181-0x183,0x191; default all). Trigger: faults
  * start after the N-th frame with ID --after-id has passed (in either
  * direction; default: at once). --seed N (default 1). --stats FILE: the
- * counters as key=value lines at exit (written to FILE.tmp, renamed); they are
+ * counters as key=value lines at exit (written atomically, common/io); they are
  * also printed on stderr. DIR_rx_dropped_kernel counts the frames the kernel
  * dropped from the gateway's own receive buffer (SO_RXQ_OVFL): faults nobody
  * asked for. --ready FILE: created once both sockets are bound.
@@ -52,6 +52,7 @@
 #include <linux/can.h>
 
 #include "can/can_link.h"
+#include "io/atomic_file.h"
 
 #define CANFAULT_MAX_ID_RANGES 32        /* entries of --ids */
 #define CANFAULT_QUEUE_CAP     8192      /* frames queued per direction during a stall */
@@ -333,28 +334,9 @@ static int write_stats(const gateway_t *g, const options_t *o)
     if (len >= (int)sizeof buf) len = (int)sizeof buf - 1;
     fputs(buf, stderr);
     if (o->stats_path == NULL) return 0;
-    char tmp[4096];
-    if (snprintf(tmp, sizeof tmp, "%s.tmp", o->stats_path) >= (int)sizeof tmp) {
-        fprintf(stderr, "canfault: --stats path too long\n");
-        return -1;
-    }
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd < 0) {
-        fprintf(stderr, "canfault: open %s: %s\n", tmp, strerror(errno));
-        return -1;
-    }
-    ssize_t n = write(fd, buf, (size_t)len);
-    if (n != (ssize_t)len) {
-        fprintf(stderr, "canfault: write %s: %s\n", tmp, n < 0 ? strerror(errno) : "short write");
-        close(fd);
-        return -1;
-    }
-    if (close(fd) != 0) {
-        fprintf(stderr, "canfault: close %s: %s\n", tmp, strerror(errno));
-        return -1;
-    }
-    if (rename(tmp, o->stats_path) != 0) {
-        fprintf(stderr, "canfault: rename %s -> %s: %s\n", tmp, o->stats_path, strerror(errno));
+    char msg[ATOMIC_FILE_MSG_LEN];
+    if (atomic_file_write_all(o->stats_path, buf, (size_t)len, 0, msg, sizeof msg) != 0) {
+        fprintf(stderr, "canfault: --stats: %s\n", msg);
         return -1;
     }
     return 0;

@@ -8,8 +8,10 @@
 // poses build_task chose (start, intermediates, goal) with their families,
 // and the stages with their feasible grasp counts.
 // Exit 0, 2 bad input (scene error on stderr), 3 the task layer found no way.
-// Written to FILE.tmp and renamed.
+// Written atomically (common/io/atomic_file.h).
 #include "planner/task_detail.hpp"
+
+#include "io/atomic_file.h"
 
 #include <cerrno>
 #include <cstdio>
@@ -132,16 +134,9 @@ int main(int argc, char **argv)
     }
     js += "\n  ]\n}\n";
 
-    const std::string tmp = std::string(out_path) + ".tmp";
-    FILE *f = std::fopen(tmp.c_str(), "w");
-    if (!f) {
-        std::fprintf(stderr, "task_graph_dump: cannot write %s: %s\n", tmp.c_str(), std::strerror(errno));
-        return 2;
-    }
-    const bool ok = std::fwrite(js.data(), 1, js.size(), f) == js.size();
-    if (std::fclose(f) != 0 || !ok || std::rename(tmp.c_str(), out_path) != 0) {
-        std::fprintf(stderr, "task_graph_dump: cannot write %s: %s\n", out_path, std::strerror(errno));
-        std::remove(tmp.c_str());
+    char msg[ATOMIC_FILE_MSG_LEN];
+    if (atomic_file_write_all(out_path, js.data(), js.size(), 0, msg, sizeof msg) != 0) {
+        std::fprintf(stderr, "task_graph_dump: cannot write %s: %s\n", out_path, msg);
         return 2;
     }
     return 0;
