@@ -12,20 +12,6 @@
 
 namespace plan {
 
-Eigen::Isometry3d iso_from_rowmajor(const double T[16]) {
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 4; ++c) X.matrix()(r, c) = T[4 * r + c];
-    return X;
-}
-
-void rowmajor_from_iso(const Eigen::Isometry3d &T, double out[16]) {
-    for (int r = 0; r < 4; ++r)
-        for (int c = 0; c < 4; ++c) out[4 * r + c] = T.matrix()(r, c);
-    out[12] = out[13] = out[14] = 0.0;
-    out[15] = 1.0;
-}
-
 double q_maxnorm(const Q &a, const Q &b) {
     double m = 0.0;
     for (int i = 0; i < UR5E_DOF; ++i) m = std::max(m, std::fabs(a[i] - b[i]));

@@ -15,12 +15,14 @@ extern "C" {
 #include "kin/ur5e_kin.h"
 }
 
+#include "kin/eigen_rowmajor.hpp"
+
 namespace plan {
 
 using Q = std::array<double, UR5E_DOF>;   // joint angles [rad]
 
-Eigen::Isometry3d iso_from_rowmajor(const double T[16]);
-void rowmajor_from_iso(const Eigen::Isometry3d &T, double out[16]);
+using kin::iso_from_rowmajor;   // kin/eigen_rowmajor.hpp
+using kin::rowmajor_from_iso;
 
 // Max-norm and Euclidean joint distances [rad].
 double q_maxnorm(const Q &a, const Q &b);

@@ -1,6 +1,8 @@
 // Collision model of robot + gripper + held piece (see robot_model.hpp).
 #include "robot_model.hpp"
 
+#include "kin/eigen_rowmajor.hpp"
+
 extern "C" {
 #include "soma/soma.h"
 }
@@ -12,26 +14,6 @@ extern "C" {
 namespace plan {
 
 namespace {
-
-Eigen::Isometry3d iso_rm(const double T[16])
-{
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    for (int r = 0; r < 3; r++) {
-        for (int c = 0; c < 3; c++) X.linear()(r, c) = T[4 * r + c];
-        X.translation()(r) = T[4 * r + 3];
-    }
-    return X;
-}
-
-void rm_iso(const Eigen::Isometry3d &X, double T[16])
-{
-    for (int r = 0; r < 3; r++) {
-        for (int c = 0; c < 3; c++) T[4 * r + c] = X.linear()(r, c);
-        T[4 * r + 3] = X.translation()(r);
-    }
-    T[12] = T[13] = T[14] = 0.0;
-    T[15] = 1.0;
-}
 
 // Shape-vs-group loop with group and shape level AABB culling.
 bool set_vs_group(const std::vector<Shape> &S, const Eigen::Vector3d &slo, const Eigen::Vector3d &shi,
@@ -69,7 +51,7 @@ void hand_shapes(const gripper_params_t &g, const Eigen::Isometry3d &T_world_tcp
     gripper_box_t boxes[GRIPPER_NUM_BOXES];
     gripper_boxes(&g, width_m, boxes);
     for (int k = 0; k < GRIPPER_NUM_BOXES; k++)
-        out.push_back(make_box(T_world_tcp * iso_rm(boxes[k].T),
+        out.push_back(make_box(T_world_tcp * kin::iso_from_rowmajor(boxes[k].T),
                                Eigen::Vector3d(boxes[k].size_m[0], boxes[k].size_m[1], boxes[k].size_m[2])));
 }
 
@@ -114,7 +96,7 @@ RobotModel::RobotModel(const Eigen::Isometry3d &T_world_base, const gripper_para
 {
     double T[16];
     gripper_tcp_in_flange(&g_, T);
-    T_flange_tcp_ = iso_rm(T);
+    T_flange_tcp_ = kin::iso_from_rowmajor(T);
     T_tcp_flange_ = T_flange_tcp_.inverse();
     n_arm_ = ur5e_shapes(arm_shapes_);
     for (int i = 0; i < n_arm_; i++)
@@ -136,7 +118,7 @@ void RobotModel::pose(const double q[UR5E_DOF], double width_m, const HeldPiece 
     for (int k = 0; k < n_arm_; k++) {
         const ur5e_shape_t &s = arm_shapes_[k];
         Shape &o = out.arm[k];
-        o.T = T_world_base_ * iso_rm(Ts[k]);
+        o.T = T_world_base_ * kin::iso_from_rowmajor(Ts[k]);
         o.sweep.setZero();
         if (s.kind == UR5E_SHAPE_CAPSULE) {
             o.kind = Shape::Capsule;
@@ -148,7 +130,7 @@ void RobotModel::pose(const double q[UR5E_DOF], double width_m, const HeldPiece 
         }
         o.update_aabb();
     }
-    out.T_world_tcp = T_world_base_ * iso_rm(frames[UR5E_DOF]) * T_flange_tcp_;
+    out.T_world_tcp = T_world_base_ * kin::iso_from_rowmajor(frames[UR5E_DOF]) * T_flange_tcp_;
     out.hand.clear();
     hand_shapes(g_, out.T_world_tcp, width_m, out.hand);
     out.held.clear();
@@ -226,7 +208,7 @@ std::vector<Shape> RobotModel::tcp_rigid_arm_shapes() const
         const ur5e_shape_t &s = arm_shapes_[i];
         if (s.link == UR5E_DOF - 1 && s.kind == UR5E_SHAPE_CAPSULE) wrist2_radius = std::max(wrist2_radius, s.radius_m);
         if (s.link != UR5E_DOF) continue;
-        const Eigen::Isometry3d T = T_tcp_flange_ * iso_rm(s.T_link_shape);
+        const Eigen::Isometry3d T = T_tcp_flange_ * kin::iso_from_rowmajor(s.T_link_shape);
         if (s.kind == UR5E_SHAPE_CAPSULE) out.push_back(make_capsule(T, s.radius_m, s.length_m));
         else out.push_back(make_box(T, Eigen::Vector3d(s.size_m[0], s.size_m[1], s.size_m[2])));
     }
@@ -241,7 +223,7 @@ std::vector<Shape> RobotModel::tcp_rigid_arm_shapes() const
 
 void RobotModel::flange_in_base(const Eigen::Isometry3d &T_world_tcp, double T_base_flange[16]) const
 {
-    rm_iso(T_world_base_.inverse() * T_world_tcp * T_tcp_flange_, T_base_flange);
+    kin::rowmajor_from_iso(T_world_base_.inverse() * T_world_tcp * T_tcp_flange_, T_base_flange);
 }
 
 }  // namespace plan

@@ -1,5 +1,7 @@
 #include "sim_lcm.hpp"
 
+#include "kin/eigen_rowmajor.hpp"
+
 #include <sys/time.h>
 
 #include <lcm/lcm-cpp.hpp>
@@ -75,8 +77,7 @@ void LcmPublisher::update(const World &w, const Node *node, int mode, double wal
             if (i >= n) continue;
             const Eigen::Isometry3d T = w.piece_pose(i);
             double M[16], q[4];
-            for (int r = 0; r < 4; r++)
-                for (int c = 0; c < 4; c++) M[4 * r + c] = T.matrix()(r, c);
+            kin::rowmajor_from_iso(T, M);
             kin_quat_from_pose(M, q);
             for (int k = 0; k < 3; k++) m.position[i][k] = T.translation()(k);
             for (int k = 0; k < 4; k++) m.orientation[i][k] = q[k];

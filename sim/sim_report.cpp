@@ -1,6 +1,7 @@
 #include "sim_report.hpp"
 
 #include "io/atomic_file.h"
+#include "kin/eigen_rowmajor.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -17,18 +18,14 @@ extern "C" {
 
 namespace sim {
 
-static void to_rowmajor(const Eigen::Isometry3d &T, double out[16])
-{
-    for (int r = 0; r < 4; r++)
-        for (int c = 0; c < 4; c++) out[4 * r + c] = T.matrix()(r, c);
-}
+using kin::rowmajor_from_iso;
 
 PieceError piece_error(char piece, const Eigen::Isometry3d &final_pose, const Eigen::Isometry3d &goal, double cube)
 {
     PieceError e{};
     double A[16], B[16];
-    to_rowmajor(final_pose, A);
-    to_rowmajor(goal, B);
+    rowmajor_from_iso(final_pose, A);
+    rowmajor_from_iso(goal, B);
     kin_pose_error(A, B, &e.position_m, &e.orientation_rad);
     const std::vector<Eigen::Vector3d> cf = scene::cell_centres(piece, final_pose, cube);
     const std::vector<Eigen::Vector3d> cg = scene::cell_centres(piece, goal, cube);
@@ -70,7 +67,7 @@ static std::string num(double v)
 static std::string pose_json(const Eigen::Isometry3d &T)
 {
     double M[16], q[4];
-    to_rowmajor(T, M);
+    rowmajor_from_iso(T, M);
     kin_quat_from_pose(M, q);
     const Eigen::Vector3d p = T.translation();
     return "{\"xyz\": [" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) + "], \"quat_wxyz\": [" + num(q[0]) +

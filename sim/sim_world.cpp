@@ -4,12 +4,15 @@
 #include "sim_world.hpp"
 #include "sim_world_internal.hpp"
 
+#include "kin/eigen_rowmajor.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <stdexcept>
+#include <type_traits>
 
 extern "C" {
 #include "soma/soma.h"
@@ -35,23 +38,11 @@ static void ode_message_handler(int errnum, const char *msg, va_list ap)
 long ode_message_count() { return g_ode_messages.load(); }
 
 // ---------------------------------------------------------------- helpers
-static Eigen::Isometry3d iso_from_rowmajor(const double T[16])
-{
-    Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-    for (int r = 0; r < 3; r++) {
-        for (int c = 0; c < 3; c++) out.linear()(r, c) = T[4 * r + c];
-        out.translation()(r) = T[4 * r + 3];
-    }
-    return out;
-}
+using kin::iso_from_rowmajor;
 
-static void ode_rot(const Eigen::Matrix3d &R, dMatrix3 out)
-{
-    for (int r = 0; r < 3; r++) {
-        for (int c = 0; c < 3; c++) out[4 * r + c] = R(r, c);
-        out[4 * r + 3] = 0;
-    }
-}
+// Debian's ODE is built with dDOUBLE: a dMatrix3 is a double[12], the layout
+// of kin::rowmajor34_from_rot.
+static_assert(std::is_same<dReal, double>::value, "ODE with dDOUBLE expected");
 
 // ---------------------------------------------------------------- build
 World::World(const scene::Scene &scene, const WorldParams &params, double gripper_width_m)
@@ -152,7 +143,7 @@ dGeomID World::place_geom(dGeomID g, dBodyID body, const Eigen::Isometry3d &T, i
     tags_.push_back(GeomTag{body_id, robot});
     dGeomSetData(g, &tags_.back());
     dMatrix3 R;
-    ode_rot(T.linear(), R);
+    kin::rowmajor34_from_rot(T.linear(), R);
     if (body) {
         dGeomSetBody(g, body);
         dGeomSetOffsetPosition(g, T.translation().x(), T.translation().y(), T.translation().z());
@@ -197,21 +188,14 @@ void World::build_static()
 void World::set_body_pose(dBodyID b, const Eigen::Isometry3d &T)
 {
     dMatrix3 R;
-    ode_rot(T.linear(), R);
+    kin::rowmajor34_from_rot(T.linear(), R);
     dBodySetPosition(b, T.translation().x(), T.translation().y(), T.translation().z());
     dBodySetRotation(b, R);
 }
 
 Eigen::Isometry3d World::body_pose(dBodyID b) const
 {
-    const dReal *p = dBodyGetPosition(b);
-    const dReal *R = dBodyGetRotation(b);
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    for (int r = 0; r < 3; r++) {
-        for (int c = 0; c < 3; c++) T.linear()(r, c) = R[4 * r + c];
-        T.translation()(r) = p[r];
-    }
-    return T;
+    return kin::iso_from_rot34(dBodyGetRotation(b), dBodyGetPosition(b));
 }
 
 void World::build_arm()
@@ -250,7 +234,7 @@ void World::build_arm()
                                    (params_.kinematic_wrist ? 2.0 * (params_.finger_mass_kg + params_.pad_mass_kg) : 0.0);
             dMassSetBoxTotal(&mp, hand_kg, boxes[0].size_m[0], boxes[0].size_m[1], boxes[0].size_m[2]);
             dMatrix3 R;
-            ode_rot(T6_palm.linear(), R);
+            kin::rowmajor34_from_rot(T6_palm.linear(), R);
             dMassRotate(&mp, R);
             dMassTranslate(&mp, T6_palm.translation().x(), T6_palm.translation().y(), T6_palm.translation().z());
             dMassAdd(&m, &mp);

@@ -20,6 +20,7 @@
 // Prints one "ok - ..." / "not ok - ..." line per check group and exits 1 on
 // any failure.
 
+#include "kin/eigen_rowmajor.hpp"
 #include "scene/scene.hpp"
 
 extern "C" {
@@ -57,27 +58,12 @@ constexpr double kPoseTolRad = 1e-5;    // [rad]
 constexpr double kSqueezeMinM = 0.001;  // close command at least this far below the grasp width [m]
 constexpr double kSqueezeMaxM = 0.020;  // and at most this far [m]
 
-Isometry3d from_rowmajor(const double T[16])
-{
-    Isometry3d X = Isometry3d::Identity();
-    for (int r = 0; r < 3; r++) {
-        for (int c = 0; c < 3; c++) X.linear()(r, c) = T[4 * r + c];
-        X.translation()(r) = T[4 * r + 3];
-    }
-    return X;
-}
-
-void to_rowmajor(const Isometry3d &X, double T[16])
-{
-    for (int r = 0; r < 4; r++)
-        for (int c = 0; c < 4; c++) T[4 * r + c] = X.matrix()(r, c);
-}
 
 Isometry3d pose_pq(const double p[3], const double q[4])
 {
     double T[16];
     kin_pose_from_quat(p, q, T);
-    return from_rowmajor(T);
+    return kin::iso_from_rowmajor(T);
 }
 
 void pose_err(const Isometry3d &A, const Isometry3d &B, double *dp, double *dr)
@@ -284,7 +270,7 @@ struct Checker {
     {
         double T[16];
         ur5e_fk(qq, T);
-        return T_world_base * from_rowmajor(T) * T_flange_tcp;
+        return T_world_base * kin::iso_from_rowmajor(T) * T_flange_tcp;
     }
 
     std::vector<Solid> piece_solids(char name, const Isometry3d &pose, const std::string &label) const
@@ -321,7 +307,7 @@ struct Checker {
         std::vector<Solid> arm;
         for (int i = 0; i < num_arm_shapes; i++) {
             const ur5e_shape_t &s = arm_shapes[i];
-            Isometry3d T = T_world_base * from_rowmajor(frames[s.link]) * from_rowmajor(s.T_link_shape);
+            Isometry3d T = T_world_base * kin::iso_from_rowmajor(frames[s.link]) * kin::iso_from_rowmajor(s.T_link_shape);
             Solid so;
             so.name = std::string("arm ") + s.name;
             if (s.kind == UR5E_SHAPE_BOX) {
@@ -336,13 +322,13 @@ struct Checker {
             arm.push_back(so);
         }
         // gripper
-        const Isometry3d T_tcp = T_world_base * from_rowmajor(frames[6]) * T_flange_tcp;
+        const Isometry3d T_tcp = T_world_base * kin::iso_from_rowmajor(frames[6]) * T_flange_tcp;
         gripper_box_t gb[GRIPPER_NUM_BOXES];
         gripper_boxes(&grip, width, gb);
         static const char *gnames[GRIPPER_NUM_BOXES] = {"palm", "finger -y", "finger +y"};
         std::vector<Solid> hand;
         for (int i = 0; i < GRIPPER_NUM_BOXES; i++)
-            hand.push_back(box_solid(gnames[i], T_tcp * from_rowmajor(gb[i].T),
+            hand.push_back(box_solid(gnames[i], T_tcp * kin::iso_from_rowmajor(gb[i].T),
                                      Vector3d(gb[i].size_m[0], gb[i].size_m[1], gb[i].size_m[2])));
         std::vector<Solid> held_cells;
         if (held) held_cells = piece_solids(held, held_pose_world(qq), std::string("held piece ") + held);
@@ -411,7 +397,7 @@ struct Checker {
         const Isometry3d A = tcp_world(q);
         double Tt[16];
         wpf_line_target(&sg, Tt);
-        const Isometry3d B = T_world_base * from_rowmajor(Tt);
+        const Isometry3d B = T_world_base * kin::iso_from_rowmajor(Tt);
         double dp, dr;
         pose_err(A, B, &dp, &dr);
         int n = std::max(1, (int)std::ceil(std::max(dp / step_m, dr / step_rad)));
@@ -425,7 +411,7 @@ struct Checker {
             X.translation() = (1 - t) * A.translation() + t * B.translation();
             Isometry3d F = T_world_base.inverse() * X * T_flange_tcp.inverse();
             double TF[16], qn[6];
-            to_rowmajor(F, TF);
+            kin::rowmajor_from_iso(F, TF);
             if (ur5e_ik_nearest(TF, qq, qn) != 0) {
                 fail(where(seg) + ": straight line leaves the reachable workspace");
                 return false;

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "kin/eigen_rowmajor.hpp"
 #include "scene/scene.hpp"
 #include "wpf/wpf_writer.hpp"
 
@@ -18,21 +19,8 @@ extern "C" {
 #include "kin/ur5e_kin.h"
 }
 
-static Eigen::Isometry3d iso(const double T[16])
-{
-    Eigen::Isometry3d o = Eigen::Isometry3d::Identity();
-    for (int r = 0; r < 3; r++) {
-        for (int c = 0; c < 3; c++) o.linear()(r, c) = T[4 * r + c];
-        o.translation()(r) = T[4 * r + 3];
-    }
-    return o;
-}
-
-static void rowmajor(const Eigen::Isometry3d &T, double o[16])
-{
-    for (int r = 0; r < 4; r++)
-        for (int c = 0; c < 4; c++) o[4 * r + c] = T.matrix()(r, c);
-}
+using kin::iso_from_rowmajor;
+using kin::rowmajor_from_iso;
 
 struct Ctx {
     Eigen::Isometry3d base, base_inv, T_tcp_flange;
@@ -46,7 +34,7 @@ static const Eigen::Isometry3d &sc_base(const Ctx &c) { return c.base; }
 static wpf::Joints ik(Ctx &c, const Eigen::Isometry3d &T_world_tcp, const char *what)
 {
     double T[16], q[6];
-    rowmajor(c.base_inv * T_world_tcp * c.T_tcp_flange, T);
+    rowmajor_from_iso(c.base_inv * T_world_tcp * c.T_tcp_flange, T);
     if (ur5e_ik_nearest(T, c.q.data(), q) != 0) {
         fprintf(stderr, "make_one_piece_plan: no IK solution for %s\n", what);
         c.ok = false;
@@ -64,7 +52,7 @@ static wpf::Joints ik(Ctx &c, const Eigen::Isometry3d &T_world_tcp, const char *
 static wpf::Joints ik_elbow_up(Ctx &c, const Eigen::Isometry3d &T_world_tcp, double table_z, const char *what)
 {
     double T[16], sols[UR5E_MAX_IK_SOLUTIONS][6];
-    rowmajor(c.base_inv * T_world_tcp * c.T_tcp_flange, T);
+    rowmajor_from_iso(c.base_inv * T_world_tcp * c.T_tcp_flange, T);
     const int n = ur5e_ik(T, c.q[0], c.q[5], sols);
     int best = -1;
     double best_d = 1e9;
@@ -120,7 +108,7 @@ static wpf::Segment line(Ctx &c, const Eigen::Isometry3d &T_world_tcp, double v,
     // The target as FK of q: consistent to 1e-9 whatever the IK's rounding.
     double F[16];
     ur5e_fk(q.data(), F);
-    s.to = iso(F) * c.T_tcp_flange.inverse();
+    s.to = iso_from_rowmajor(F) * c.T_tcp_flange.inverse();
     return s;
 }
 
@@ -170,7 +158,7 @@ int main(int argc, char **argv)
     Ctx c;
     c.base = sc.robot_base;
     c.base_inv = sc.robot_base.inverse();
-    c.T_tcp_flange = iso(T_ft).inverse();
+    c.T_tcp_flange = iso_from_rowmajor(T_ft).inverse();
     for (int i = 0; i < 6; i++) c.q[i] = sc.home[i];
 
     // Grasp in the piece frame: at the cell centre, TCP z down (piece -z),
@@ -188,7 +176,7 @@ int main(int argc, char **argv)
 
     wpf::Plan plan;
     plan.scene = sc.name;
-    plan.tcp = iso(T_ft);
+    plan.tcp = iso_from_rowmajor(T_ft);
     for (int i = 0; i < 6; i++) plan.home[i] = sc.home[i];
     plan.header_comments = {"hand-made one-piece plan (tests/hil/make_one_piece_plan)",
                             std::string("scene ") + argv[1]};

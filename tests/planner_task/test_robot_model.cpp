@@ -1,5 +1,6 @@
 // Robot collision model: placement of the gripper boxes relative to FK,
 // held-piece handling, self-collision and environment checks.
+#include "kin/eigen_rowmajor.hpp"
 #include "planner/robot_model.hpp"
 
 #include <chrono>
@@ -18,12 +19,7 @@ static Isometry3d fk_tcp(const double q[6], const gripper_params_t &g)
     ur5e_fk(q, T);
     gripper_tcp_in_flange(&g, F);
     kin_mat_mul(T, F, W);
-    Isometry3d X = Isometry3d::Identity();
-    for (int r = 0; r < 3; r++) {
-        for (int c = 0; c < 3; c++) X.linear()(r, c) = W[4 * r + c];
-        X.translation()(r) = W[4 * r + 3];
-    }
-    return X;
+    return kin::iso_from_rowmajor(W);
 }
 
 int main()

@@ -11,7 +11,7 @@ bool ik_tcp(const scene::Scene &sc, const Eigen::Isometry3d &T_world_tcp, double
     double T_ft[16], T_tf[16], T[16], Tw[16];
     gripper_tcp_in_flange(&gp, T_ft);
     kin_mat_inv(T_ft, T_tf);
-    to_rowmajor(T_world_tcp, Tw);
+    rowmajor_from_iso(T_world_tcp, Tw);
     kin_mat_mul(Tw, T_tf, T);
     const double q_ref[UR5E_DOF] = {-1.2, -1.6, 1.6, -1.57, -1.57, 0};  // elbow up, wrist down
     return ur5e_ik_nearest(T, q_ref, q) == 0;

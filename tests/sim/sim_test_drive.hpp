@@ -4,17 +4,14 @@
 
 #include <cmath>
 
+#include "kin/eigen_rowmajor.hpp"
 #include "sim/sim_world.hpp"
 
 namespace simtest {
 
 inline const double TICK_S = 0.002;  // setpoint period, as the executive's 500 Hz [s]
 
-inline void to_rowmajor(const Eigen::Isometry3d &T, double out[16])
-{
-    for (int r = 0; r < 4; r++)
-        for (int c = 0; c < 4; c++) out[4 * r + c] = T.matrix()(r, c);
-}
+using kin::rowmajor_from_iso;
 
 struct Driver {
     sim::World &w;
@@ -29,18 +26,13 @@ struct Driver {
     {
         double T_ft[16];
         gripper_tcp_in_flange(&w.scene().gripper, T_ft);
-        Eigen::Isometry3d F = Eigen::Isometry3d::Identity();
-        for (int r = 0; r < 3; r++) {
-            for (int c = 0; c < 3; c++) F.linear()(r, c) = T_ft[4 * r + c];
-            F.translation()(r) = T_ft[4 * r + 3];
-        }
-        T_tcp_flange = F.inverse();
+        T_tcp_flange = kin::iso_from_rowmajor(T_ft).inverse();
         for (int i = 0; i < UR5E_DOF; i++) q_cmd[i] = w.arm().q_rad[i];
     }
     bool ik(const Eigen::Isometry3d &T_world_tcp, double q[UR5E_DOF]) const
     {
         double T[16];
-        to_rowmajor(w.base_pose().inverse() * T_world_tcp * T_tcp_flange, T);
+        rowmajor_from_iso(w.base_pose().inverse() * T_world_tcp * T_tcp_flange, T);
         return ur5e_ik_nearest(T, q_cmd, q) == 0;
     }
     void tick(const double q[UR5E_DOF], const double qd[UR5E_DOF])

@@ -1,5 +1,6 @@
 // Plan format v1: C++ writer -> C parser round trip, writer file handling,
 // parser capacities, file vs buffer parsing, truncation robustness.
+#include "kin/eigen_rowmajor.hpp"
 #include "wpf/wpf.h"
 #include "wpf/wpf_writer.hpp"
 
@@ -61,12 +62,7 @@ Eigen::Isometry3d fk_tcp(const wpf::Joints &q, const Eigen::Isometry3d &tcp)
 {
     double T[16];
     ur5e_fk(q.data(), T);
-    Eigen::Isometry3d F = Eigen::Isometry3d::Identity();
-    for (int r = 0; r < 3; r++) {
-        for (int c = 0; c < 3; c++) F.linear()(r, c) = T[4 * r + c];
-        F.translation()[r] = T[4 * r + 3];
-    }
-    return F * tcp;
+    return kin::iso_from_rowmajor(T) * tcp;
 }
 
 wpf::Plan random_plan()
