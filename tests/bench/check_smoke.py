@@ -17,6 +17,7 @@ REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 sys.dont_write_bytecode = True
 sys.path.insert(0, os.path.join(REPO, "bench"))
 import bench  # noqa: E402
+import run_exec  # noqa: E402
 
 sys.path.insert(0, os.path.join(REPO, "tests"))
 import taplib  # noqa: E402
@@ -77,7 +78,7 @@ def parser_unit():
     out = ("# Histogram\n000000 000000\n000001 000004\n000002 000001\n# Total: 000000005\n"
            "# Min Latencies: 00001\n# Avg Latencies: 00002\n# Max Latencies: 00009\n"
            "# Histogram Overflows: 00002\n")
-    c = bench.parse_cyclictest(out)
+    c = run_exec.parse_cyclictest(out)
     check(c["hist"] == {1: 4, 2: 1} and c["overflows"] == 2 and c["cycles"] == sum(c["hist"].values()) + 2,
           "cyclictest parser: the loops run are the bins' total plus the overflows", str(c))
 

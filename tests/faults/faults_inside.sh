@@ -30,6 +30,34 @@ wait_file() {   # FILE TENTHS: wait up to TENTHS/10 s for FILE
   for ((i = 0; i < $2; i++)); do [ -e "$1" ] && return 0; sleep 0.1; done
   return 1
 }
+# candump records each case's bus. Under load it lags behind the bus by
+# seconds (TCG), and on SIGINT it leaves at once, dropping what is still in
+# its socket's queue; started in the background it may also miss the first
+# frames. So each log is bracketed by marker frames: candump's output is
+# line-buffered, and a socket's queue is FIFO, so the marker's line in the
+# log means every frame before it has been read. The markers are then cut
+# from the log (ID 0x7FD is no frame of the protocol).
+DUMP_MARK_ID=7FD
+dump_mark() {   # IFACE LOG N: send marker N (again each second: candump may not listen yet) until it is logged
+  local tag i; tag=$(printf '4D41524B%08X' "$3")
+  for ((i = 0; i < 300; i++)); do
+    if ((i % 5 == 0)); then cansend "$1" "$DUMP_MARK_ID#$tag" || { echo "faults: cansend $1 marker failed" >&2; return 1; }; fi
+    sleep 0.2
+    grep -q " $DUMP_MARK_ID#$tag" "$2" 2>/dev/null && return 0
+  done
+  echo "faults: candump on $1 did not log marker $3 within 60 s ($2)" >&2
+  return 1
+}
+dump_start() {  # IFACE LOG: candump started, and listening when this returns (pid in dump_pid)
+  stdbuf -oL candump -d -r 16777216 -L "$1" >"$2" 2>"${2%.log}.candump.err" &
+  dump_pid=$!
+  dump_mark "$1" "$2" 1
+}
+dump_stop() {   # IFACE LOG: everything sent so far logged, candump stopped, markers cut
+  dump_mark "$1" "$2" 2
+  stop_pid "$dump_pid" INT
+  sed -i "/ $DUMP_MARK_ID#4D41524B/d" "$2"
+}
 stop_pid() {    # PID SIGNAL: signal a process we started and reap it
   kill -"$2" "$1" 2>/dev/null
   wait "$1" 2>/dev/null
@@ -42,8 +70,8 @@ run_case() {
   local d=$out/$name
   rm -rf "$d"; mkdir -p "$d"
   echo "# faults: case $name" >&2
-  candump -d -r 16777216 -L "$ifa" >"$d/bus.log" 2>"$d/candump.err" &
-  local dump_pid=$!
+  local dump_pid
+  dump_start "$ifa" "$d/bus.log"
   "$B"/bin/canfault -a "$ifa" -b "$ifb" --stats "$d/gw.stats" --ready "$d/gw.ready" \
     --trigger-file "$d/trigger" "$@" 2>"$d/gw.log" &
   local gw_pid=$!
@@ -77,8 +105,7 @@ run_case() {
   kill -INT "$sim_pid" 2>/dev/null
   wait "$sim_pid"; echo $? >"$d/sim.rc"
   stop_pid "$gw_pid" INT
-  sleep 0.2
-  stop_pid "$dump_pid" INT
+  dump_stop "$ifa" "$d/bus.log"
   echo done >"$d/finished"
 }
 
@@ -86,13 +113,11 @@ run_case() {
 run_bad() {
   local name=$1 plan=$2 d=$out/$1
   rm -rf "$d"; mkdir -p "$d"
-  candump -d -r 16777216 -L "$ifa" >"$d/bus.log" 2>"$d/candump.err" &
-  local dump_pid=$!
-  sleep 0.3
+  local dump_pid
+  dump_start "$ifa" "$d/bus.log"
   "$B"/bin/executive --can "$ifa" "$plan" --lockstep --no-lcm --realtime-priority off >"$d/exec.log" 2>&1
   echo $? >"$d/exec.rc"
-  sleep 0.3
-  stop_pid "$dump_pid" INT
+  dump_stop "$ifa" "$d/bus.log"
   echo done >"$d/finished"
 }
 
@@ -104,8 +129,8 @@ run_gw_seed() {
   rm -rf "$d"; mkdir -p "$d"
   for seed in 5 5 6; do
     k=$((k + 1))
-    candump -d -r 16777216 -L "$ifb" >"$d/b$k.log" 2>/dev/null &
-    local dump_pid=$!
+    local dump_pid
+    dump_start "$ifb" "$d/b$k.log"
     "$B"/bin/canfault -a "$ifa" -b "$ifb" --seed "$seed" --drop 20 --dup 10 --bad-dlc 10 --bad-dlc-replace \
       --stats "$d/gw$k.stats" --ready "$d/gw$k.ready" 2>"$d/gw$k.log" &
     local gw_pid=$!
@@ -114,7 +139,7 @@ run_gw_seed() {
     cangen "$ifa" -I 123 -L 8 -D i -n 500 -g 1 2>"$d/cangen$k.err"
     sleep 0.5
     stop_pid "$gw_pid" INT
-    stop_pid "$dump_pid" INT
+    dump_stop "$ifb" "$d/b$k.log"
   done
   echo done >"$d/finished"
 }
