@@ -1,7 +1,7 @@
 // Robot collision model: placement of the gripper boxes relative to FK,
 // held-piece handling, self-collision and environment checks.
 #include "kin/eigen_rowmajor.hpp"
-#include "planner/robot_model.hpp"
+#include "planner/task/robot_model.hpp"
 
 #include <chrono>
 #include <cmath>
