@@ -1,5 +1,8 @@
 #include "sim_report.hpp"
 
+#include "io/atomic_file.h"
+#include "kin/eigen_rowmajor.hpp"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -15,18 +18,14 @@ extern "C" {
 
 namespace sim {
 
-static void to_rowmajor(const Eigen::Isometry3d &T, double out[16])
-{
-    for (int r = 0; r < 4; r++)
-        for (int c = 0; c < 4; c++) out[4 * r + c] = T.matrix()(r, c);
-}
+using kin::rowmajor_from_iso;
 
 PieceError piece_error(char piece, const Eigen::Isometry3d &final_pose, const Eigen::Isometry3d &goal, double cube)
 {
     PieceError e{};
     double A[16], B[16];
-    to_rowmajor(final_pose, A);
-    to_rowmajor(goal, B);
+    rowmajor_from_iso(final_pose, A);
+    rowmajor_from_iso(goal, B);
     kin_pose_error(A, B, &e.position_m, &e.orientation_rad);
     const std::vector<Eigen::Vector3d> cf = scene::cell_centres(piece, final_pose, cube);
     const std::vector<Eigen::Vector3d> cg = scene::cell_centres(piece, goal, cube);
@@ -68,7 +67,7 @@ static std::string num(double v)
 static std::string pose_json(const Eigen::Isometry3d &T)
 {
     double M[16], q[4];
-    to_rowmajor(T, M);
+    rowmajor_from_iso(T, M);
     kin_quat_from_pose(M, q);
     const Eigen::Vector3d p = T.translation();
     return "{\"xyz\": [" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) + "], \"quat_wxyz\": [" + num(q[0]) +
@@ -154,32 +153,8 @@ std::string report_json(World &w, const ReportInfo &info)
 
 std::string write_file_atomic(const std::string &path, const std::string &text)
 {
-    const std::string tmp = path + ".tmp." + std::to_string((long)getpid());
-    FILE *f = fopen(tmp.c_str(), "w");
-    if (!f) return tmp + ": fopen: " + strerror(errno);
-    const size_t n = fwrite(text.data(), 1, text.size(), f);
-    if (n != text.size()) {
-        const std::string err = tmp + ": fwrite: " + strerror(errno);
-        fclose(f);
-        unlink(tmp.c_str());
-        return err;
-    }
-    if (fflush(f) != 0 || fsync(fileno(f)) != 0) {
-        const std::string err = tmp + ": flush: " + strerror(errno);
-        fclose(f);
-        unlink(tmp.c_str());
-        return err;
-    }
-    if (fclose(f) != 0) {
-        const std::string err = tmp + ": fclose: " + strerror(errno);
-        unlink(tmp.c_str());
-        return err;
-    }
-    if (rename(tmp.c_str(), path.c_str()) != 0) {
-        const std::string err = path + ": rename from " + tmp + ": " + strerror(errno);
-        unlink(tmp.c_str());
-        return err;
-    }
+    char msg[ATOMIC_FILE_MSG_LEN];
+    if (atomic_file_write_all(path.c_str(), text.data(), text.size(), 0, msg, sizeof msg) != 0) return msg;
     return "";
 }
 

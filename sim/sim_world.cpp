@@ -1,15 +1,18 @@
+// The world's construction (ODE world, static boxes, arm, gripper, pieces),
+// its teardown, the commands and the state accessors (see sim_world.hpp).
+// Stepping is in sim_step.cpp, contact handling in sim_contacts.cpp.
 #include "sim_world.hpp"
+#include "sim_world_internal.hpp"
+
+#include "kin/eigen_rowmajor.hpp"
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdarg>
-#include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <stdexcept>
-
-#include <time.h>
+#include <type_traits>
 
 extern "C" {
 #include "soma/soma.h"
@@ -35,44 +38,11 @@ static void ode_message_handler(int errnum, const char *msg, va_list ap)
 long ode_message_count() { return g_ode_messages.load(); }
 
 // ---------------------------------------------------------------- helpers
-static Eigen::Isometry3d iso_from_rowmajor(const double T[16])
-{
-    Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-    for (int r = 0; r < 3; r++) {
-        for (int c = 0; c < 3; c++) out.linear()(r, c) = T[4 * r + c];
-        out.translation()(r) = T[4 * r + 3];
-    }
-    return out;
-}
+using kin::iso_from_rowmajor;
 
-static void ode_rot(const Eigen::Matrix3d &R, dMatrix3 out)
-{
-    for (int r = 0; r < 3; r++) {
-        for (int c = 0; c < 3; c++) out[4 * r + c] = R(r, c);
-        out[4 * r + 3] = 0;
-    }
-}
-
-static double wrap_pi(double a)
-{
-    return std::remainder(a, 2.0 * M_PI);
-}
-
-static double clampd(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
-
-// Monitor body ids of the fixed robot bodies; the table, the obstacles and the
-// pieces follow.
-enum {
-    ID_BASE = 0,       // link 0, static geoms
-    ID_LINK1 = 1,      // .. ID_LINK1 + 5 = link 6
-    ID_PALM = 7,
-    ID_FINGER0 = 8,    // finger at TCP -y
-    ID_FINGER1 = 9,
-    ID_PAD0 = 10,
-    ID_PAD1 = 11,
-    ID_TABLE = 12,
-    ID_FIRST_OBSTACLE = 13
-};
+// Debian's ODE is built with dDOUBLE: a dMatrix3 is a double[12], the layout
+// of kin::rowmajor34_from_rot.
+static_assert(std::is_same<dReal, double>::value, "ODE with dDOUBLE expected");
 
 // ---------------------------------------------------------------- build
 World::World(const scene::Scene &scene, const WorldParams &params, double gripper_width_m)
@@ -173,7 +143,7 @@ dGeomID World::place_geom(dGeomID g, dBodyID body, const Eigen::Isometry3d &T, i
     tags_.push_back(GeomTag{body_id, robot});
     dGeomSetData(g, &tags_.back());
     dMatrix3 R;
-    ode_rot(T.linear(), R);
+    kin::rowmajor34_from_rot(T.linear(), R);
     if (body) {
         dGeomSetBody(g, body);
         dGeomSetOffsetPosition(g, T.translation().x(), T.translation().y(), T.translation().z());
@@ -218,21 +188,14 @@ void World::build_static()
 void World::set_body_pose(dBodyID b, const Eigen::Isometry3d &T)
 {
     dMatrix3 R;
-    ode_rot(T.linear(), R);
+    kin::rowmajor34_from_rot(T.linear(), R);
     dBodySetPosition(b, T.translation().x(), T.translation().y(), T.translation().z());
     dBodySetRotation(b, R);
 }
 
 Eigen::Isometry3d World::body_pose(dBodyID b) const
 {
-    const dReal *p = dBodyGetPosition(b);
-    const dReal *R = dBodyGetRotation(b);
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    for (int r = 0; r < 3; r++) {
-        for (int c = 0; c < 3; c++) T.linear()(r, c) = R[4 * r + c];
-        T.translation()(r) = p[r];
-    }
-    return T;
+    return kin::iso_from_rot34(dBodyGetRotation(b), dBodyGetPosition(b));
 }
 
 void World::build_arm()
@@ -271,7 +234,7 @@ void World::build_arm()
                                    (params_.kinematic_wrist ? 2.0 * (params_.finger_mass_kg + params_.pad_mass_kg) : 0.0);
             dMassSetBoxTotal(&mp, hand_kg, boxes[0].size_m[0], boxes[0].size_m[1], boxes[0].size_m[2]);
             dMatrix3 R;
-            ode_rot(T6_palm.linear(), R);
+            kin::rowmajor34_from_rot(T6_palm.linear(), R);
             dMassRotate(&mp, R);
             dMassTranslate(&mp, T6_palm.translation().x(), T6_palm.translation().y(), T6_palm.translation().z());
             dMassAdd(&m, &mp);
@@ -402,18 +365,6 @@ void World::build_gripper(double width_m)
     }
 }
 
-// The body-frame axis (0, 1, 2) closest to world z, from the third row of
-// the body's rotation (world z in body coordinates).
-static int vertical_axis(const double r2[3])
-{
-    int k = 0;
-    for (int a = 1; a < 3; a++)
-        if (std::fabs(r2[a]) > std::fabs(r2[k])) k = a;
-    return k;
-}
-
-static bool is_pad(int body_id) { return body_id == ID_PAD0 || body_id == ID_PAD1; }
-
 void World::build_pieces()
 {
     body_first_piece_ = (int)body_names_.size();
@@ -530,397 +481,5 @@ Eigen::Isometry3d World::link_frame(int i) const
 }
 
 Eigen::Isometry3d World::tcp_pose() const { return link_frame(UR5E_DOF) * T_flange_tcp_; }
-
-// ---------------------------------------------------------------- step
-void World::apply_controls()
-{
-    // Arm: velocity motors (solved implicitly by dWorldStep, so the servo is
-    // stiff without a stability limit) at the feedforward rate plus position
-    // feedback, force-limited at each joint's torque limit.
-    const double age = clampd(time_s_ - t_sp_, 0.0, params_.setpoint_extrapolate_max_s);
-    for (int i = 0; i < UR5E_DOF; i++) {
-        const double q_des = q_sp_[i] + qd_sp_[i] * age;
-        const double e = q_des - arm_.q_rad[i];
-        // Feedback rate: linear near the setpoint, and never faster than a
-        // stop at servo_acc_max can absorb (no overshoot after large steps).
-        const double fb = std::copysign(std::min(params_.joint_kp_1_s * std::fabs(e),
-                                                 std::sqrt(2.0 * params_.joint_servo_acc_max_rad_s2 * std::fabs(e))),
-                                        e);
-        const double v = qd_sp_[i] + fb;
-        dJointSetHingeParam(hinges_[i], dParamVel,
-                            clampd(v, -params_.joint_servo_vel_max_rad_s, params_.joint_servo_vel_max_rad_s));
-        // The joint feedback of this step refers to the configuration before it.
-        dVector3 anchor, axis;
-        dJointGetHingeAnchor(hinges_[i], anchor);
-        dJointGetHingeAxis(hinges_[i], axis);
-        const dReal *com = dBodyGetPosition(links_[i + 1].body);
-        for (int k = 0; k < 3; k++) {
-            hinge_arm_pre_[i][k] = com[k] - anchor[k];
-            hinge_axis_pre_[i][k] = axis[k];
-        }
-    }
-
-    // Fingers: each on its own position loop (rate-limited), force-limited at
-    // the squeeze force; the centring bias moves force from one finger to the
-    // other so the pair cannot walk sideways to a stop under a sideways load.
-    const double target = 0.5 * (width0_m_ - grip_width_cmd_m_);  // slider position of each finger
-    // Its rate by difference over the step: dJointGetSliderPositionRate takes
-    // only the bodies' linear velocities, so a turning wrist (2.8 rad/s)
-    // adds omega x r of each finger, which cancelled the bias (measured: the
-    // pair walked 1.2 mm with a V in the hand, formation 1).
-    const double e = grip_.centre_offset_m;
-    const double ed = centre_offset_prev_valid_ ? (e - centre_offset_prev_m_) / params_.step_s : 0.0;
-    centre_offset_prev_m_ = e;
-    centre_offset_prev_valid_ = true;
-    // Only a squeeze (commanded narrower than the opening) is centred: an
-    // open hand holds each finger on its own position loop at full force.
-    const bool squeezing = grip_width_cmd_m_ < grip_.width_m - 1e-4;
-    const double bias = squeezing ? params_.centring_k_n_m * e + params_.centring_d_n_s_m * ed : 0.0;
-    const double force_floor_n = params_.centring_force_floor_fraction * grip_force_cmd_n_;
-    for (int s = 0; s < 2; s++) {
-        const double pos = dJointGetSliderPosition(slider_[s]);
-        const double v = clampd(params_.finger_kp_1_s * (target - pos), -params_.finger_speed_m_s, params_.finger_speed_m_s);
-        // Finger 0 pushes towards +y: a grip centre offset to +y (e > 0) takes force from it.
-        const double f = grip_force_cmd_n_ + (s == 0 ? -bias : bias);
-        dJointSetSliderParam(slider_[s], dParamVel, v);
-        dJointSetSliderParam(slider_[s], dParamFMax, clampd(f, force_floor_n, params_.finger_force_max_n));
-    }
-
-    // Pads: rate feedforward plus angle feedback.
-    for (int s = 0; s < 2; s++) {
-        const double r = dJointGetHingeAngle(pad_hinge_[s]);
-        const double v = grip_rot_rate_cmd_ + params_.pad_kp_1_s * (grip_rot_cmd_rad_ - r);
-        dJointSetHingeParam(pad_hinge_[s], dParamVel, clampd(v, -params_.pad_rate_max_rad_s, params_.pad_rate_max_rad_s));
-    }
-}
-
-void World::near_callback(void *data, dGeomID g1, dGeomID g2) { static_cast<World *>(data)->near(g1, g2); }
-
-void World::near(dGeomID g1, dGeomID g2)
-{
-    dBodyID b1 = dGeomGetBody(g1), b2 = dGeomGetBody(g2);
-    if (!b1 && !b2) return;  // static vs static
-    if (b1 == b2) return;
-    // Nothing to solve between sleeping pieces and the static world.
-    if ((!b1 || !dBodyIsEnabled(b1)) && (!b2 || !dBodyIsEnabled(b2))) return;
-    const GeomTag *t1 = static_cast<const GeomTag *>(dGeomGetData(g1));
-    const GeomTag *t2 = static_cast<const GeomTag *>(dGeomGetData(g2));
-    if (t1->robot && t2->robot) return;  // the arm and gripper do not collide with themselves
-    const int per_pair = params_.contacts_per_pair;
-    if (num_raw_ + per_pair > params_.contact_capacity) {
-        stats_.contacts_dropped += per_pair;
-        return;
-    }
-    const int n = dCollide(g1, g2, per_pair, &raw_[(size_t)num_raw_].geom, (int)sizeof(RawContact));
-    // A piece on the (raised) table along its full-height axis sinks half the
-    // shrink into it: its nominal height (WorldParams::piece_shrink_m).
-    double table_layer_m = 0;
-    if (t1->body_id == ID_TABLE || t2->body_id == ID_TABLE) {
-        const int other = t1->body_id == ID_TABLE ? t2->body_id : t1->body_id;
-        if (other >= body_first_piece_) {
-            const Piece &pc = pieces_[(size_t)(other - body_first_piece_)];
-            const dReal *R = dBodyGetRotation(pc.body);   // 3x4 row-major: row 2 at R[8..10]
-            const double r2[3] = {R[8], R[9], R[10]};
-            if (vertical_axis(r2) == pc.full_axis) table_layer_m = 0.5 * params_.piece_shrink_m;
-        }
-    }
-    for (int k = 0; k < n; k++) {
-        RawContact &c = raw_[(size_t)(num_raw_ + k)];
-        c.b1 = b1;
-        c.b2 = b2;
-        c.keep = 1;
-        // One orientation per body pair so duplicates can be compared.
-        if ((uintptr_t)c.b1 > (uintptr_t)c.b2) {
-            std::swap(c.b1, c.b2);
-            std::swap(c.geom.g1, c.geom.g2);
-            for (int a = 0; a < 3; a++) c.geom.normal[a] = -c.geom.normal[a];
-        }
-        if (table_layer_m > 0) {
-            c.geom.depth -= table_layer_m;
-            if (c.geom.depth <= 0) c.keep = 0;
-        }
-    }
-    num_raw_ += n;
-}
-
-void World::reduce_patches(int s, int e)
-{
-    // order_[s, e) are one body pair's contacts, keep 0 or 1. Each pass takes
-    // the first kept, not yet visited one as a patch's seed, gathers the kept
-    // contacts whose normals are within reduce_cos of it, and keeps four of
-    // them. While this runs, bit 1 of keep marks a visited contact (3: kept,
-    // 2: left out); the last loop clears it. Deterministic: ties go to the
-    // earlier contact in order_.
-    for (int seed = s; seed < e; seed++) {
-        RawContact &S = raw_[(size_t)order_[(size_t)seed]];
-        if (S.keep != 1) continue;
-        const Eigen::Vector3d n(S.geom.normal[0], S.geom.normal[1], S.geom.normal[2]);
-        int m = 0;
-        for (int i = seed; i < e; i++) {
-            RawContact &C = raw_[(size_t)order_[(size_t)i]];
-            if (C.keep != 1) continue;
-            const double dot = n.dot(Eigen::Vector3d(C.geom.normal[0], C.geom.normal[1], C.geom.normal[2]));
-            if (dot < params_.reduce_cos) continue;
-            C.keep = 3;   // kept, visited
-            patch_[(size_t)m++] = order_[(size_t)i];
-        }
-        if (m <= 4) continue;
-        auto P = [this](int k) {
-            const dReal *p = raw_[(size_t)patch_[(size_t)k]].geom.pos;
-            return Eigen::Vector3d(p[0], p[1], p[2]);
-        };
-        int pick[4] = {0, -1, -1, -1};
-        for (int k = 1; k < m; k++)
-            if (raw_[(size_t)patch_[(size_t)k]].geom.depth > raw_[(size_t)patch_[(size_t)pick[0]]].geom.depth) pick[0] = k;
-        const Eigen::Vector3d a = P(pick[0]);
-        double best = -1;
-        for (int k = 0; k < m; k++) {
-            const double d2 = (P(k) - a).squaredNorm();
-            if (k != pick[0] && d2 > best) { best = d2; pick[1] = k; }
-        }
-        const Eigen::Vector3d b = P(pick[1]);
-        best = -1;
-        for (int k = 0; k < m; k++) {
-            const double t = (b - a).cross(P(k) - a).squaredNorm();
-            if (k != pick[0] && k != pick[1] && t > best) { best = t; pick[2] = k; }
-        }
-        const Eigen::Vector3d c = P(pick[2]);
-        // Area of the convex hull of a, b, c and q in the patch plane: the
-        // largest of the triangle and the three quadrilateral orderings.
-        auto area2 = [&n](const Eigen::Vector3d &p0, const Eigen::Vector3d &p1, const Eigen::Vector3d &p2,
-                          const Eigen::Vector3d &p3) {
-            return std::fabs(n.dot(p0.cross(p1) + p1.cross(p2) + p2.cross(p3) + p3.cross(p0)));
-        };
-        best = -1;
-        for (int k = 0; k < m; k++) {
-            if (k == pick[0] || k == pick[1] || k == pick[2]) continue;
-            const Eigen::Vector3d q = P(k);
-            const double t = std::max({std::fabs(n.dot((b - a).cross(c - a))), area2(a, b, c, q), area2(a, b, q, c),
-                                       area2(a, q, b, c)});
-            if (t > best) { best = t; pick[3] = k; }
-        }
-        for (int k = 0; k < m; k++) {
-            if (k == pick[0] || k == pick[1] || k == pick[2] || k == pick[3]) continue;
-            raw_[(size_t)patch_[(size_t)k]].keep = 2;   // left out, visited
-            stats_.contacts_reduced++;
-        }
-    }
-    for (int i = s; i < e; i++) raw_[(size_t)order_[(size_t)i]].keep &= 1;
-}
-
-void World::merge_and_create_contacts()
-{
-    // Duplicate contacts (coincident points, parallel normals, same two bodies;
-    // from adjacent cell geoms) make the LCP singular: keep the deepest one.
-    const int n = num_raw_;
-    for (int i = 0; i < n; i++) order_[(size_t)i] = i;
-    std::sort(order_.begin(), order_.begin() + n, [this](int a, int b) {
-        const RawContact &A = raw_[(size_t)a], &B = raw_[(size_t)b];
-        if (A.b1 != B.b1) return (uintptr_t)A.b1 < (uintptr_t)B.b1;
-        if (A.b2 != B.b2) return (uintptr_t)A.b2 < (uintptr_t)B.b2;
-        return a < b;
-    });
-    const double d2max = params_.merge_dist_m * params_.merge_dist_m;
-    for (int s = 0; s < n;) {
-        int e = s + 1;
-        const RawContact &S = raw_[(size_t)order_[(size_t)s]];
-        while (e < n && raw_[(size_t)order_[(size_t)e]].b1 == S.b1 && raw_[(size_t)order_[(size_t)e]].b2 == S.b2) e++;
-        for (int i = s; i < e; i++) {
-            RawContact &A = raw_[(size_t)order_[(size_t)i]];
-            if (!A.keep) continue;
-            for (int j = i + 1; j < e; j++) {
-                RawContact &B = raw_[(size_t)order_[(size_t)j]];
-                if (!B.keep) continue;
-                double d2 = 0, dot = 0;
-                for (int a = 0; a < 3; a++) {
-                    const double d = A.geom.pos[a] - B.geom.pos[a];
-                    d2 += d * d;
-                    dot += A.geom.normal[a] * B.geom.normal[a];
-                }
-                if (d2 <= d2max && dot >= params_.merge_cos) {
-                    if (B.geom.depth > A.geom.depth) A.geom = B.geom;
-                    B.keep = 0;
-                    stats_.contacts_merged++;
-                }
-            }
-        }
-        if (params_.reduce_contacts && e - s > 4) reduce_patches(s, e);
-        s = e;
-    }
-    for (int i = 0; i < n; i++) {
-        const RawContact &c = raw_[(size_t)i];
-        if (!c.keep) continue;
-        dContact ct;
-        std::memset(&ct, 0, sizeof ct);
-        ct.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
-        ct.surface.mu = params_.contact_mu;
-        ct.surface.soft_erp = params_.contact_soft_erp;
-        const GeomTag *t1 = static_cast<const GeomTag *>(dGeomGetData(c.geom.g1));
-        const GeomTag *t2 = static_cast<const GeomTag *>(dGeomGetData(c.geom.g2));
-        const bool pad = is_pad(t1->body_id) || is_pad(t2->body_id);
-        ct.surface.soft_cfm = pad ? params_.pad_contact_soft_cfm : params_.contact_soft_cfm;
-        ct.surface.bounce = 0;
-        ct.geom = c.geom;
-        if (pad && anchor_.piece >= 0) {
-            const bool pad_is_1 = is_pad(t1->body_id);
-            const int side = (pad_is_1 ? t1->body_id : t2->body_id) - ID_PAD0;
-            const int other = pad_is_1 ? t2->body_id : t1->body_id;
-            if (other == body_first_piece_ + anchor_.piece && anchor_.valid[(size_t)side]) {
-                const Eigen::Vector3d p(c.geom.pos[0], c.geom.pos[1], c.geom.pos[2]);
-                const Eigen::Vector3d n(c.geom.normal[0], c.geom.normal[1], c.geom.normal[2]);
-                Eigen::Vector3d e = anchor_.M_anchor[(size_t)side] * p - p;   // where the piece point should go
-                e -= e.dot(n) * n;                                             // friction acts tangentially
-                const double en = e.norm();
-                if (en > params_.grip_anchor_slip_m) {
-                    anchor_.slipped[(size_t)side] = true;
-                } else if (en > 1e-12) {
-                    const double v = std::min(params_.grip_anchor_rate_1_s * en, params_.grip_anchor_vel_max_m_s);
-                    ct.surface.mode |= dContactFDir1 | dContactMotion1;
-                    for (int a = 0; a < 3; a++) ct.fdir1[a] = e[a] / en;
-                    // motion1 is body 1's surface velocity relative to body 2's along fdir1.
-                    ct.surface.motion1 = pad_is_1 ? -v : v;
-                }
-            }
-        }
-        dJointID j = dJointCreateContact(world_, contact_group_, &ct);
-        dJointAttach(j, c.b1, c.b2);
-        stats_.contacts_made++;
-        monitor_.touch(t1->body_id, t2->body_id, c.geom.depth);
-    }
-}
-
-void World::update_anchors()
-{
-    const int held = params_.grip_anchor ? grip_.held_piece : -1;
-    if (held != anchor_.piece) {
-        anchor_.piece = held;
-        anchor_.valid = {{false, false}};
-        anchor_.slipped = {{false, false}};
-    }
-    if (held < 0) return;
-    const Eigen::Isometry3d T_piece = body_pose(pieces_[(size_t)held].body);
-    const Eigen::Isometry3d T_piece_inv = T_piece.inverse();
-    for (size_t s = 0; s < 2; s++) {
-        const Eigen::Isometry3d T_pad = body_pose(pad_body_[s]);
-        if (!anchor_.valid[s] || anchor_.slipped[s]) {
-            if (anchor_.slipped[s]) stats_.grip_anchor_slips++;
-            anchor_.T_pad_piece[s] = T_pad.inverse() * T_piece;
-            anchor_.valid[s] = true;
-            anchor_.slipped[s] = false;
-        }
-        anchor_.M_anchor[s] = T_pad * anchor_.T_pad_piece[s] * T_piece_inv;
-    }
-}
-
-void World::collide()
-{
-    num_raw_ = 0;
-    dSpaceCollide(space_, this, &World::near_callback);
-    merge_and_create_contacts();
-}
-
-void World::step()
-{
-    struct timespec t0, t1, c0, c1;
-    clock_gettime(CLOCK_MONOTONIC, &t0);
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
-    apply_controls();
-    if (wrist_) update_wrist();
-    monitor_.begin_step(time_s_ + params_.step_s);
-    update_anchors();
-    collide();
-    dWorldStep(world_, params_.step_s);
-    dJointGroupEmpty(contact_group_);
-    time_s_ += params_.step_s;
-    stats_.steps++;
-    read_state();
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
-    clock_gettime(CLOCK_MONOTONIC, &t1);
-    stats_.step_wall_s += (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
-    stats_.step_cpu_s += (double)(c1.tv_sec - c0.tv_sec) + 1e-9 * (double)(c1.tv_nsec - c0.tv_nsec);
-}
-
-void World::update_wrist()
-{
-    // Velocity that takes the wrist from where it is to where link 6 will be
-    // after this step, predicted from link 6's velocity and its change over
-    // the last step (the kinematic palm of the notes: (target(t+h) - x) / h).
-    const double h = params_.step_s;
-    const dBodyID l6 = links_[UR5E_DOF].body;
-    const dReal *pv = dBodyGetLinearVel(l6), *pw = dBodyGetAngularVel(l6);
-    const Eigen::Vector3d v(pv[0], pv[1], pv[2]), w(pw[0], pw[1], pw[2]);
-    const Eigen::Vector3d v_mid = v + 0.5 * (v - link6_v_prev_), w_mid = w + 0.5 * (w - link6_w_prev_);
-    link6_v_prev_ = v;
-    link6_w_prev_ = w;
-    const Eigen::Isometry3d L = body_pose(l6), W = body_pose(wrist_);
-    const Eigen::Vector3d p_next = L.translation() + v_mid * h;
-    const Eigen::Matrix3d R_next =
-        (w_mid.norm() > 0 ? Eigen::AngleAxisd(w_mid.norm() * h, w_mid.normalized()).toRotationMatrix()
-                          : Eigen::Matrix3d::Identity()) * L.linear();
-    const Eigen::Vector3d lin = (p_next - W.translation()) / h;
-    const Eigen::AngleAxisd dR(R_next * W.linear().transpose());
-    const Eigen::Vector3d ang = dR.axis() * (dR.angle() / h);
-    dBodySetLinearVel(wrist_, lin.x(), lin.y(), lin.z());
-    dBodySetAngularVel(wrist_, ang.x(), ang.y(), ang.z());
-}
-
-void World::step_n(long n)
-{
-    for (long i = 0; i < n; i++) step();
-}
-
-void World::read_state()
-{
-    for (int i = 0; i < UR5E_DOF; i++) {
-        const double raw = dJointGetHingeAngle(hinges_[i]);
-        arm_.q_rad[i] += wrap_pi(raw - hinge_raw_prev_[i]);
-        hinge_raw_prev_[i] = raw;
-        arm_.qd_rad_s[i] = dJointGetHingeAngleRate(hinges_[i]);
-        // Motor torque: the joint's wrench on link i+1 taken about the anchor,
-        // along the axis (the hinge's other rows act only across it).
-        // (Geometry taken before the step, where ODE computed the wrench.)
-        const dJointFeedback &fb = hinge_fb_[i];
-        const Eigen::Vector3d f(fb.f1[0], fb.f1[1], fb.f1[2]), t(fb.t1[0], fb.t1[1], fb.t1[2]);
-        arm_.torque_n_m[i] = (t + hinge_arm_pre_[i].cross(f)).dot(hinge_axis_pre_[i]);
-    }
-    if (stats_.steps == 0) arm_.torque_n_m.fill(0.0);  // no step has applied any yet
-
-    const double p0 = dJointGetSliderPosition(slider_[0]), p1 = dJointGetSliderPosition(slider_[1]);
-    const double r0 = dJointGetSliderPositionRate(slider_[0]), r1 = dJointGetSliderPositionRate(slider_[1]);
-    grip_.width_m = width0_m_ - p0 - p1;
-    grip_.width_rate_m_s = -(r0 + r1);
-    grip_.centre_offset_m = 0.5 * (p0 - p1);
-    grip_.rot_rad = 0.5 * (dJointGetHingeAngle(pad_hinge_[0]) + dJointGetHingeAngle(pad_hinge_[1]));
-    grip_.rot_rate_rad_s = 0.5 * (dJointGetHingeAngleRate(pad_hinge_[0]) + dJointGetHingeAngleRate(pad_hinge_[1]));
-    double force = 0;
-    for (int s = 0; s < 2; s++) {
-        dVector3 ax;
-        dJointGetSliderAxis(slider_[s], ax);
-        const dJointFeedback &fb = slider_fb_[s];
-        force += std::fabs(fb.f1[0] * ax[0] + fb.f1[1] * ax[1] + fb.f1[2] * ax[2]);
-    }
-    grip_.force_n = stats_.steps == 0 ? 0.0 : 0.5 * force;
-    const bool closing = grip_width_cmd_m_ < grip_.width_m - 1e-4;
-    grip_.stalled = closing && std::fabs(grip_.width_rate_m_s) < 1e-3;
-
-    stats_.ode_messages = ode_message_count();
-    if (stats_.steps == 0) return;  // nothing has touched yet
-
-    // A piece ODE put to sleep keeps the small velocity it had: it is at rest.
-    for (const Piece &pc : pieces_)
-        if (!dBodyIsEnabled(pc.body)) {
-            dBodySetLinearVel(pc.body, 0, 0, 0);
-            dBodySetAngularVel(pc.body, 0, 0, 0);
-        }
-    std::vector<Eigen::Isometry3d> &pose = scratch_pose_;
-    std::vector<Eigen::Vector3d> &lv = scratch_lv_, &av = scratch_av_;
-    for (size_t i = 0; i < pieces_.size(); i++) {
-        pose[i] = piece_pose((int)i);
-        lv[i] = piece_lin_vel((int)i);
-        av[i] = piece_ang_vel((int)i);
-    }
-    monitor_.end_step(closing, pose, lv, av);
-    grip_.held_piece = monitor_.held_piece();
-}
 
 }  // namespace sim
