@@ -37,6 +37,7 @@ void on_signal(int sig)
 
 const int EXIT_RUNTIME = 1;  // bus or file error while running
 const int EXIT_USAGE = 2;    // bad arguments or scene
+const int EXIT_BLOWUP = 3;   // the physics left the physical (World::blowup): no result
 
 const int DEFAULT_RCVBUF_BYTES = 4 << 20;     // socket receive buffer asked for [bytes]
 const double MAX_POLL_WAIT_S = 0.1;           // longest sleep between wall-clock duties [s]
@@ -397,7 +398,10 @@ int main(int argc, char **argv)
             }
             // A hang-up (fd: link, the peer left) is read as end of file below,
             // after the frames still queued (the executive's last heartbeat).
-            if (pr > 0 && (pfd.revents & (POLLERR | POLLNVAL))) {
+            // So is POLLERR: an fd link whose peer left with our frames unread
+            // reports ECONNRESET (read past by recv), and any other socket
+            // error comes back from recv itself.
+            if (pr > 0 && (pfd.revents & POLLNVAL)) {
                 runtime_error = "CAN socket on " + o.can + ": error or hang-up (revents " + std::to_string(pfd.revents) + ")";
                 break;
             }
@@ -448,11 +452,12 @@ int main(int argc, char **argv)
                 end_reason = "executive_lost";
                 break;
             }
+            if (w.blowup()) break;   // stop answering: the executive faults on the lost feedback
         }
         if (end_reason == "end_of_plan" && o.settle_s > 0 && !g_stop) {
             // The plan is over: let released pieces settle, with the last setpoints held.
             const long n = std::lround(o.settle_s / w.params().step_s);
-            for (long k = 0; k < n && !g_stop; k++) {
+            for (long k = 0; k < n && !g_stop && !w.blowup(); k++) {
                 w.step();
                 if (tele.lcm) lcm.update(w, node.get(), tele.mode, wall_now_s());
             }
@@ -460,7 +465,10 @@ int main(int argc, char **argv)
     }
     hb_stop.store(true);
     if (hb_thread.joinable()) hb_thread.join();
-    if (!runtime_error.empty()) {
+    if (w.blowup()) {
+        fprintf(stderr, "sim: error: the simulation blew up at %.3f s: %s\n", w.stats().blowup_time_s, w.blowup());
+        end_reason = std::string("blowup: ") + w.blowup();
+    } else if (!runtime_error.empty()) {
         fprintf(stderr, "sim: %s\n", runtime_error.c_str());
         end_reason = "error: " + runtime_error;
     } else if (g_stop) {
@@ -498,7 +506,7 @@ int main(int argc, char **argv)
         info.counters.push_back({"lcm_published", lcm.published()});
         info.counters.push_back({"lcm_errors", lcm.publish_errors()});
     }
-    int rc = runtime_error.empty() ? 0 : EXIT_RUNTIME;
+    int rc = w.blowup() ? EXIT_BLOWUP : runtime_error.empty() ? 0 : EXIT_RUNTIME;
     if (!o.report.empty()) {
         const std::string err = sim::write_report(w, info, o.report);
         if (!err.empty()) {

@@ -142,6 +142,10 @@ std::string report_json(World &w, const ReportInfo &info)
          ", \"contacts_dropped\": " + std::to_string(st.contacts_dropped) +
          ", \"grip_anchor_slips\": " + std::to_string(st.grip_anchor_slips) +
          ", \"ode_messages\": " + std::to_string(st.ode_messages) + "},\n";
+    // A blow-up makes the rest of the report meaningless; it says so first-hand.
+    o += "  \"blowup\": " + (st.blown_up ? "{\"t_s\": " + num(st.blowup_time_s) + ", \"what\": \"" +
+                                               esc(st.blowup_text) + "\"}"
+                                         : std::string("null")) + ",\n";
     std::string ctr;
     for (size_t k = 0; k < info.counters.size(); k++)
         ctr += std::string(k ? ", " : "") + "\"" + esc(info.counters[k].first) +

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include <time.h>
@@ -83,6 +84,10 @@ void World::apply_controls()
 
 void World::step()
 {
+    // Once blown up the world is frozen (it has no result to give), and a
+    // state set from outside is judged before ODE's collision sees it (a
+    // NaN there aborts in collide()).
+    if (stats_.blown_up || check_blowup()) return;
     struct timespec t0, t1, c0, c1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
@@ -183,6 +188,34 @@ void World::read_state()
     }
     monitor_.end_step(closing, pose, lv, av);
     grip_.held_piece = monitor_.held_piece();
+    check_blowup();
+}
+
+bool World::check_blowup()
+{
+    char why[160] = "";
+    for (size_t i = 0; i < pieces_.size() && !why[0]; i++) {
+        const char name = pieces_[i].name;
+        const double v = piece_lin_vel((int)i).norm(), w = piece_ang_vel((int)i).norm();
+        const double d = piece_pose((int)i).translation().norm();
+        // written so that a NaN anywhere is caught too
+        if (!(v <= params_.blowup_speed_m_s))
+            snprintf(why, sizeof why, "piece %c speed %.3g m/s (bound %g m/s)", name, v, params_.blowup_speed_m_s);
+        else if (!(w <= params_.blowup_spin_rad_s))
+            snprintf(why, sizeof why, "piece %c angular speed %.3g rad/s (bound %g rad/s)", name, w,
+                     params_.blowup_spin_rad_s);
+        else if (!(d <= params_.blowup_distance_m))
+            snprintf(why, sizeof why, "piece %c %.3g m from the world origin (bound %g m)", name, d,
+                     params_.blowup_distance_m);
+    }
+    for (int j = 0; j < UR5E_DOF && !why[0]; j++)
+        if (!std::isfinite(arm_.q_rad[j]) || !std::isfinite(arm_.qd_rad_s[j]))
+            snprintf(why, sizeof why, "arm joint %d not finite (q %g, qd %g)", j + 1, arm_.q_rad[j], arm_.qd_rad_s[j]);
+    if (!why[0]) return false;
+    stats_.blown_up = true;
+    stats_.blowup_time_s = time_s_;
+    stats_.blowup_text = why;
+    return true;
 }
 
 }  // namespace sim

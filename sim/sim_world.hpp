@@ -73,7 +73,12 @@ struct WorldParams {
     // points hold it the same (same total normal force and friction bound).
     bool reduce_contacts = true;
     double reduce_cos = 0.999;         // normals this parallel belong to one patch [-]
-    double max_correcting_vel_m_s = 0; // dWorldSetContactMaxCorrectingVel; 0 = ODE default (unbounded)
+    double max_correcting_vel_m_s = 0.1; // dWorldSetContactMaxCorrectingVel; 0 = ODE default (unbounded)
+    // A blow-up (non-physical speed, a body thrown out of the cell, a NaN)
+    // ends the run as an error, never as a result (World::blowup()).
+    double blowup_speed_m_s = 10.0;    // piece speed no real cell reaches (TCP <= ~3 m/s) [m/s]
+    double blowup_spin_rad_s = 200.0;  // piece angular speed [rad/s]
+    double blowup_distance_m = 5.0;    // piece farther than this from the world origin [m]
     double surface_layer_m = 0.0;      // dWorldSetContactSurfaceLayer [m] (0 as in the notes)
     // --- pieces ---
     double piece_density_kg_m3 = 700.0;// wood
@@ -165,6 +170,9 @@ struct WorldStats {
     long contacts_dropped = 0;   // contacts beyond contact_capacity, all steps
     long grip_anchor_slips = 0;  // held piece slipped beyond grip_anchor_slip_m on a pad (re-anchored)
     long ode_messages = 0;       // ODE dMessage/dDebug calls (e.g. "LCP internal error")
+    bool blown_up = false;       // a piece left the physical: see blowup_text
+    double blowup_time_s = 0;    // sim time of the first such step [s]
+    std::string blowup_text;     // "piece B speed 412 m/s (bound 10 m/s)" 
     double step_wall_s = 0;      // wall-clock time spent inside step() [s]
     double step_cpu_s = 0;       // CPU time of the calling thread inside step() [s]
 };
@@ -198,6 +206,8 @@ public:
     const ArmState &arm() const { return arm_; }
     const GripperState &gripper() const { return grip_; }
     const WorldStats &stats() const { return stats_; }
+    // The first non-physical state seen after a step (WorldParams blowup_*), or nullptr.
+    const char *blowup() const { return stats_.blown_up ? stats_.blowup_text.c_str() : nullptr; }
     const WorldParams &params() const { return params_; }
     const scene::Scene &scene() const { return scene_; }
     const Monitor &monitor() const { return monitor_; }
@@ -268,6 +278,7 @@ private:
     void near(dGeomID g1, dGeomID g2);
     void merge_and_create_contacts();
     void read_state();
+    bool check_blowup();   // true (and stats_ set) on the first non-physical state
 
     Eigen::Isometry3d body_pose(dBodyID b) const;
     void set_body_pose(dBodyID b, const Eigen::Isometry3d &T);
