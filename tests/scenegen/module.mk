@@ -8,3 +8,6 @@ $(SOMA_EXPORT): $(call objs,$(SOMA_EXPORT_SRCS)) $(LIB_KIN)
 
 TESTS     += tests/scenegen/test_soma_cube.py
 TEST_DEPS += $(SOMA_EXPORT)
+
+TESTS     += tests/scenegen/test_scenegen.py
+TEST_DEPS += $(BIN)/planner

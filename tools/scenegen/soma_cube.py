@@ -69,7 +69,7 @@ def solve():
             return
         free = ~filled & FULL
         e = (free & -free).bit_length() - 1
-        for L in list(unused):
+        for L in [x for x in letters if x in unused]:  # fixed order, not the set's
             for p in by_low[L][e]:
                 if p[0] & filled:
                     continue
