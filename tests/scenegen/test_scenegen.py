@@ -116,6 +116,19 @@ for args, what in (((), "no arguments"), (("tower", "--seed", "1", "-o", out), "
     taplib.check(r.returncode == 2 and r.stderr.strip() and not os.path.exists(out),
                  "bad arguments (%s): exit 2, a message, no file" % what,
                  "exit %d, stderr %r" % (r.returncode, r.stderr[-200:]))
+# The bundled cube scenes are the generator's output for the arguments their
+# "Made by" line names.
+sys.path.insert(0, os.path.join(REPO, "tools", "scenegen"))
+import scenegen  # noqa: E402
+for path in sorted(glob.glob(os.path.join(REPO, "scenes", "soma_cube_*.yaml"))):
+    text = open(path).read()
+    made = [ln for ln in text.splitlines() if ln.startswith("# Made by: ")]
+    args = made[0].split("scenegen.py ", 1)[1].split(" -o ")[0].split() if made else []
+    ok = len(args) == 5 and args[1] == "--seed" and args[3] == "--name"
+    again = scenegen.generate(args[0], int(args[2]), name=args[4]) if ok else None
+    taplib.check(again == text, "%s is scenegen.py %s" % (os.path.relpath(path, REPO), " ".join(args)),
+                 "no Made-by line" if not ok else "the file differs from the generator's output")
+
 left = [f for f in glob.glob(os.path.join(tmp, "**", "*tmp*"), recursive=True)]
 taplib.check(not left, "no temporary files left behind", str(left))
 sys.exit(taplib.exit_status())
