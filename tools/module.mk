@@ -26,3 +26,4 @@ hil: $(filter $(BIN)/sim $(BIN)/executive,$(BINS)) vm-assets
 	SCENE="$(SCENE)" PLAN="$(PLAN)" bash tools/vm/hil.sh
 -include tools/viz.mk
 -include tools/canfault/module.mk
+-include tools/scenegen/scenegen.mk

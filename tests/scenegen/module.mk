@@ -11,3 +11,5 @@ TEST_DEPS += $(SOMA_EXPORT)
 
 TESTS     += tests/scenegen/test_scenegen.py
 TEST_DEPS += $(BIN)/planner
+
+TESTS     += tests/scenegen/test_validate_random.py
