@@ -177,7 +177,7 @@ def vcan_replay(rec, a, out):
     d = os.path.join(REPO, rec["dir"])
     hd = os.path.join(d, "vcan")
     env = dict(os.environ, SCENE=os.path.join(d, "scene.yaml"), PLAN=os.path.join(d, "plan.wpf"), HIL_OUT=hd,
-               HIL_LCM_LOG="0", VM_TIMEOUT=str(a.vcan_timeout))
+               HIL_LCM_LOG="0", VM_TIMEOUT=str(int(a.vcan_timeout)))
     t0 = time.monotonic()
     with open(os.path.join(d, "vcan.log"), "w") as f:
         rc = subprocess.run(["bash", os.path.join(REPO, "tools", "vm", "hil.sh")], stdout=f, stderr=subprocess.STDOUT,
@@ -191,7 +191,11 @@ def vcan_replay(rec, a, out):
         pass
     exec_rc = int(status["executive"]) if status.get("executive", "").lstrip("-").isdigit() else rc
     sim_rc = int(status["sim"]) if status.get("sim", "").lstrip("-").isdigit() else None
-    cls, facts = judge_report(load_json(os.path.join(hd, "report.json")), exec_rc, sim_rc)
+    report = load_json(os.path.join(hd, "report.json"))
+    if report is None:
+        return {"hil_rc": rc, "cls": "harness-error", "why": last_line(os.path.join(d, "vcan.log")),
+                "wall_s": round(time.monotonic() - t0, 1), "max_position_error_m": None, "dir": os.path.relpath(hd, REPO)}
+    cls, facts = judge_report(report, exec_rc, sim_rc)
     return {"hil_rc": rc, "cls": cls, "wall_s": round(time.monotonic() - t0, 1),
             "max_position_error_m": facts.get("max_position_error_m"),
             "unplanned_contacts": facts.get("unplanned_contacts"), "dir": os.path.relpath(hd, REPO)}
@@ -275,7 +279,7 @@ def main(argv=None):
     ap.add_argument("--out", default=os.path.join(REPO, "build", "validate-random"))
     ap.add_argument("--replay-timeout", type=float, default=900.0)
     ap.add_argument("--vcan", type=int, default=0, metavar="M", help="also replay the first M assembled scenes over vcan")
-    ap.add_argument("--vcan-timeout", type=float, default=2400.0)
+    ap.add_argument("--vcan-timeout", type=int, default=2400, help="VM limit per scene [s]")
     ap.add_argument("--bin", default=os.path.join(REPO, os.environ.get("BUILD", "build"), "bin"))
     a = ap.parse_args(argv)
     kinds = [k for k in a.kinds.split(",") if k]
