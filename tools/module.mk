@@ -29,3 +29,4 @@ hil-run: $(filter $(BIN)/sim $(BIN)/executive $(BIN)/planner,$(BINS)) vm-assets
 	SCENE="$(SCENE)" PLAN="$(PLAN)" bash tools/vm/hil.sh
 -include tools/viz.mk
 -include tools/canfault/module.mk
+-include tools/scenegen/scenegen.mk
