@@ -33,7 +33,21 @@ void World::near(dGeomID g1, dGeomID g2)
         stats_.contacts_dropped += per_pair;
         return;
     }
-    const int n = dCollide(g1, g2, per_pair, &raw_[(size_t)num_raw_].geom, (int)sizeof(RawContact));
+    // A piece's cell over the table collides with the table's top plane:
+    // ODE's box-box test returned no contact at all for some yaws of a cell
+    // resting on the large, thin table box (a P on one cell, yaw 2.67 rad,
+    // fell through the table from rest). Near an edge the box is kept.
+    dGeomID c1 = g1, c2 = g2;
+    if ((t1->body_id == ID_TABLE) != (t2->body_id == ID_TABLE) && table_plane_) {
+        const bool first = t1->body_id == ID_TABLE;
+        const int other = first ? t2->body_id : t1->body_id;
+        dReal a[6], t[6];
+        dGeomGetAABB(first ? g2 : g1, a);
+        dGeomGetAABB(table_geom_, t);
+        if (other >= body_first_piece_ && a[0] >= t[0] && a[1] <= t[1] && a[2] >= t[2] && a[3] <= t[3])
+            (first ? c1 : c2) = table_plane_;
+    }
+    const int n = dCollide(c1, c2, per_pair, &raw_[(size_t)num_raw_].geom, (int)sizeof(RawContact));
     // A piece on the (raised) table along its full-height axis sinks half the
     // shrink into it: its nominal height (WorldParams::piece_shrink_m).
     double table_layer_m = 0;
@@ -48,6 +62,8 @@ void World::near(dGeomID g1, dGeomID g2)
     }
     for (int k = 0; k < n; k++) {
         RawContact &c = raw_[(size_t)(num_raw_ + k)];
+        c.geom.g1 = g1;   // the table's box, where the plane stood in
+        c.geom.g2 = g2;
         c.b1 = b1;
         c.b2 = b2;
         c.keep = 1;

@@ -191,6 +191,15 @@ void World::read_state()
     check_blowup();
 }
 
+// Below the table's top by blowup_through_table_m, and over the table (a
+// piece pushed off its edge falls legitimately).
+bool World::through_table(const Eigen::Vector3d &p) const
+{
+    const Eigen::Vector3d c = scene_.table.pose.translation(), h = 0.5 * scene_.table.size;
+    return std::fabs(p.x() - c.x()) < h.x() && std::fabs(p.y() - c.y()) < h.y() &&
+           p.z() < scene_.table_top_z() - params_.blowup_through_table_m;
+}
+
 bool World::check_blowup()
 {
     char why[160] = "";
@@ -207,6 +216,9 @@ bool World::check_blowup()
         else if (!(d <= params_.blowup_distance_m))
             snprintf(why, sizeof why, "piece %c %.3g m from the world origin (bound %g m)", name, d,
                      params_.blowup_distance_m);
+        else if (through_table(piece_pose((int)i).translation()))
+            snprintf(why, sizeof why, "piece %c went through the table (%.3g m below its top)", name,
+                     scene_.table_top_z() - piece_pose((int)i).translation().z());
     }
     for (int j = 0; j < UR5E_DOF && !why[0]; j++)
         if (!std::isfinite(arm_.q_rad[j]) || !std::isfinite(arm_.qd_rad_s[j]))

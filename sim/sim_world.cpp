@@ -111,6 +111,7 @@ World::~World()
     }
     for (int i = UR5E_DOF - 1; i >= 0; i--) dJointDestroy(hinges_[i]);
     for (auto it = geoms_.rbegin(); it != geoms_.rend(); ++it) dGeomDestroy(*it);
+    if (table_plane_) dGeomDestroy(table_plane_);
     for (auto it = pieces_.rbegin(); it != pieces_.rend(); ++it) dBodyDestroy(it->body);
     for (int i = 1; i >= 0; i--) {
         dBodyDestroy(pad_body_[i]);
@@ -178,7 +179,10 @@ void World::build_static()
                    "palm", "finger_neg_y", "finger_pos_y", "pad_neg_y", "pad_pos_y", "table"};
     Eigen::Isometry3d T_table = scene_.table.pose;
     T_table.translation().z() += 0.5 * params_.piece_shrink_m;   // see WorldParams::piece_shrink_m
-    add_box(nullptr, T_table, scene_.table.size, ID_TABLE, 0);
+    table_geom_ = add_box(nullptr, T_table, scene_.table.size, ID_TABLE, 0);
+    const Eigen::Vector3d n = T_table.linear().col(2);
+    const Eigen::Vector3d top = T_table.translation() + 0.5 * scene_.table.size.z() * n;
+    table_plane_ = dCreatePlane(nullptr, n.x(), n.y(), n.z(), n.dot(top));
     for (size_t i = 0; i < scene_.obstacles.size(); i++) {
         body_names_.push_back("obstacle:" + scene_.obstacles[i].name);
         add_box(nullptr, scene_.obstacles[i].pose, scene_.obstacles[i].size, ID_FIRST_OBSTACLE + (int)i, 0);

@@ -79,6 +79,7 @@ struct WorldParams {
     double blowup_speed_m_s = 10.0;    // piece speed no real cell reaches (TCP <= ~3 m/s) [m/s]
     double blowup_spin_rad_s = 200.0;  // piece angular speed [rad/s]
     double blowup_distance_m = 5.0;    // piece farther than this from the world origin [m]
+    double blowup_through_table_m = 0.05;  // piece this far below the table's top, over the table [m]
     double surface_layer_m = 0.0;      // dWorldSetContactSurfaceLayer [m] (0 as in the notes)
     // --- pieces ---
     double piece_density_kg_m3 = 700.0;// wood
@@ -279,6 +280,7 @@ private:
     void merge_and_create_contacts();
     void read_state();
     bool check_blowup();   // true (and stats_ set) on the first non-physical state
+    bool through_table(const Eigen::Vector3d &p) const;
 
     Eigen::Isometry3d body_pose(dBodyID b) const;
     void set_body_pose(dBodyID b, const Eigen::Isometry3d &T);
@@ -307,6 +309,9 @@ private:
 
     // Gripper: index 0 the finger at -y (closes towards +y), 1 the one at +y.
     dBodyID wrist_ = nullptr;        // kinematic wrist (kinematic_wrist), else null
+    // The table's top as a plane, outside the space: pieces over the table
+    // collide with it instead of the table's box (see World::near).
+    dGeomID table_geom_ = nullptr, table_plane_ = nullptr;
     Eigen::Vector3d link6_v_prev_ = Eigen::Vector3d::Zero(), link6_w_prev_ = Eigen::Vector3d::Zero();
     void update_wrist();
     std::array<dBodyID, 2> finger_body_{};

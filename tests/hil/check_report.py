@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Check a sim report (JSON, sim/README.md) of a replay against the issue's
 bounds and print TAP lines: every piece within POS_MM and DEG of its goal,
-zero unplanned contacts, no CAN frame lost or rejected at the sim.
+no blow-up, zero unplanned contacts, no CAN frame lost or rejected at the sim.
 usage: check_report.py REPORT LABEL [--pos-mm 2] [--deg 2]"""
 import argparse
 import json
@@ -34,6 +34,7 @@ res(not bad and bool(r["pieces"]), "every piece within %g mm and %g deg of its g
 for p in r["pieces"]:
     print("# %s: piece %s error %.3f mm %.3f deg" % (a.label, p["piece"], p["position_error_m"] * 1e3,
                                                       p["orientation_error_deg"]))
+res(r.get("blowup") is None, "no simulation blow-up", str(r.get("blowup")))
 eps = ", ".join("%s %s" % (e["kind"], "/".join(e["bodies"])) for e in r.get("episodes", [])[:5])
 res(r["unplanned_contacts"] == 0, "zero unplanned contacts", "%d: %s" % (r["unplanned_contacts"], eps))
 c = r.get("counters", {})

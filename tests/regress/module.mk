@@ -1,0 +1,3 @@
+# Regression cases found on generated scenes (tests/regress/README.md).
+TESTS     += tests/regress/test_regress.sh
+TEST_DEPS += $(BIN)/sim $(BIN)/executive
