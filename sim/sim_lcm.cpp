@@ -7,6 +7,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "ur5e_msgs/joint_state_t.hpp"
+#include "ur5e_msgs/piece_observations_t.hpp"
 #include "ur5e_msgs/piece_poses_t.hpp"
 #include "ur5e_msgs/sim_status_t.hpp"
 
@@ -85,6 +86,7 @@ void LcmPublisher::update(const World &w, const Node *node, int mode, double wal
             m.at_rest[i] = (int8_t)w.monitor().at_rest(i);
         }
         if (lcm_->publish("SIM_PIECE_POSES", &m) == 0) published_++; else errors_++;
+        publish_observations(w, ut);
     }
     if (t + 1e-9 >= next_status_) {
         next_status_ = t + STATUS_PERIOD_S - 1e-9;
@@ -113,6 +115,29 @@ void LcmPublisher::update(const World &w, const Node *node, int mode, double wal
         m.unplanned_contacts = (int32_t)w.monitor().unplanned_total();
         if (lcm_->publish("SIM_STATUS", &m) == 0) published_++; else errors_++;
     }
+}
+
+// The same truth on the camera's contract (msgs/piece_observations_t.lcm):
+// in the robot base frame, with sigma 0 (no noise is modelled yet).
+void LcmPublisher::publish_observations(const World &w, int64_t ut)
+{
+    ur5e_msgs::piece_observations_t m{};
+    m.utime = ut;
+    m.source = "sim truth";
+    const int n = std::min(w.num_pieces(), 16);
+    m.count = (int8_t)n;
+    const Eigen::Isometry3d base_inv = w.scene().robot_base.inverse();
+    for (int i = 0; i < 16; i++) {
+        m.name[i] = i < n ? std::string(1, w.piece_name(i)) : std::string();
+        if (i >= n) continue;
+        const Eigen::Isometry3d T = base_inv * w.piece_pose(i);
+        double M[16], q[4];
+        kin::rowmajor_from_iso(T, M);
+        kin_quat_from_pose(M, q);
+        for (int k = 0; k < 3; k++) m.position[i][k] = T.translation()(k);
+        for (int k = 0; k < 4; k++) m.orientation[i][k] = q[k];
+    }
+    if (lcm_->publish("PIECE_OBSERVATIONS", &m) == 0) published_++; else errors_++;
 }
 
 }  // namespace sim

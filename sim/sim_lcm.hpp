@@ -1,6 +1,7 @@
 // LCM telemetry of the sim (channels in msgs/LCM_CHANNELS.md): ground truth
 // joint state (SIM_JOINT_STATE, 100 Hz of sim time), piece poses
-// (SIM_PIECE_POSES, 50 Hz), status (SIM_STATUS, 10 Hz).
+// (SIM_PIECE_POSES, 50 Hz; the same in the robot base frame on the
+// camera's contract, PIECE_OBSERVATIONS), status (SIM_STATUS, 10 Hz).
 #pragma once
 
 #include <memory>
@@ -32,6 +33,7 @@ public:
     static constexpr double STATUS_PERIOD_S = 0.1;   // 10 Hz
 
 private:
+    void publish_observations(const World &w, int64_t utime);
     std::unique_ptr<lcm::LCM> lcm_;
     double next_joint_ = 0, next_pieces_ = 0, next_status_ = 0;  // sim times [s]
     double last_status_sim_ = 0, last_status_wall_ = -1;         // for the real-time factor

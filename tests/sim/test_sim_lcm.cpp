@@ -13,11 +13,13 @@
 #include "sim_test_scene.hpp"
 #include "tap.h"
 #include "ur5e_msgs/joint_state_t.hpp"
+#include "ur5e_msgs/piece_observations_t.hpp"
 #include "ur5e_msgs/piece_poses_t.hpp"
 #include "ur5e_msgs/sim_status_t.hpp"
 
 struct Rx {
-    int joint = 0, pieces = 0, status = 0;
+    int joint = 0, pieces = 0, status = 0, obs = 0;
+    ur5e_msgs::piece_observations_t last_obs;
     ur5e_msgs::joint_state_t last_joint;
     ur5e_msgs::piece_poses_t last_pieces;
     ur5e_msgs::sim_status_t last_status;
@@ -39,6 +41,11 @@ static void on_pieces(const lcm::ReceiveBuffer *, const std::string &, const ur5
     rx->pieces++;
     rx->last_pieces = *m;
 }
+static void on_obs(const lcm::ReceiveBuffer *, const std::string &, const ur5e_msgs::piece_observations_t *m, Rx *rx)
+{
+    rx->obs++;
+    rx->last_obs = *m;
+}
 static void on_status(const lcm::ReceiveBuffer *, const std::string &, const ur5e_msgs::sim_status_t *m, Rx *rx)
 {
     rx->status++;
@@ -48,7 +55,7 @@ static void on_status(const lcm::ReceiveBuffer *, const std::string &, const ur5
 int main()
 {
     const char *url = getenv("SIM_TEST_LCM_URL") ? getenv("SIM_TEST_LCM_URL") : "udpm://239.255.76.67:7667?ttl=0";
-    tap_begin("LCM: SIM_JOINT_STATE 100 Hz, SIM_PIECE_POSES 50 Hz, SIM_STATUS 10 Hz of ground truth");
+    tap_begin("LCM: SIM_JOINT_STATE 100 Hz, SIM_PIECE_POSES and PIECE_OBSERVATIONS 50 Hz, SIM_STATUS 10 Hz of ground truth");
     lcm::LCM sub(url);
     if (!sub.good()) {
         CHECK(false, "lcm_create(%s) failed (run inside test_sim_lcm.sh's network namespace)", url);
@@ -59,7 +66,10 @@ int main()
     sub.subscribeFunction("SIM_JOINT_STATE", &on_joint, &rx);
     sub.subscribeFunction("SIM_PIECE_POSES", &on_pieces, &rx);
     sub.subscribeFunction("SIM_STATUS", &on_status, &rx);
-    const scene::Scene sc = simtest::make_scene(simtest::seven_pieces_yaml(0.3, -0.3));
+    sub.subscribeFunction("PIECE_OBSERVATIONS", &on_obs, &rx);
+    scene::Scene sc = simtest::make_scene(simtest::seven_pieces_yaml(0.3, -0.3));
+    // The robot base moved and turned in the world: observations are in its frame.
+    sc.robot_base = Eigen::Translation3d(0.05, -0.02, 0.0) * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ());
     sim::World w(sc, sim::WorldParams(), 0.06);
     sim::LcmPublisher pub;
     const std::string err = pub.open(url);
@@ -76,6 +86,23 @@ int main()
     CHECK(rx.joint == 100, "%d SIM_JOINT_STATE in 1 s of sim time, expected 100", rx.joint);
     CHECK(rx.pieces == 50, "%d SIM_PIECE_POSES, expected 50", rx.pieces);
     CHECK(rx.status == 10, "%d SIM_STATUS, expected 10", rx.status);
+    CHECK(rx.obs == 50, "%d PIECE_OBSERVATIONS, expected 50 (with every SIM_PIECE_POSES)", rx.obs);
+    {
+        const ur5e_msgs::piece_observations_t &o = rx.last_obs;
+        CHECK(o.count == 7 && o.source == "sim truth", "count %d source %s", o.count, o.source.c_str());
+        const Eigen::Isometry3d base_inv = sc.robot_base.inverse();
+        for (int i = 0; i < 7 && i < o.count; i++) {
+            const Eigen::Isometry3d T = base_inv * w.piece_pose(i);   // computed here, apart from the publisher
+            CHECK(o.name[i] == std::string(1, w.piece_name(i)), "observation name[%d] %s", i, o.name[i].c_str());
+            CHECK((Eigen::Vector3d(o.position[i][0], o.position[i][1], o.position[i][2]) - T.translation()).norm() < 1e-6,
+                  "observation %d: position not in the robot base frame", i);
+            const Eigen::Quaterniond q(T.linear());
+            const double dot = std::fabs(q.w() * o.orientation[i][0] + q.x() * o.orientation[i][1] +
+                                         q.y() * o.orientation[i][2] + q.z() * o.orientation[i][3]);
+            CHECK(dot > 1 - 1e-9, "observation %d orientation not in the base frame (%.12f)", i, dot);
+            CHECK(o.position_sigma[i][0] == 0 && o.rotation_sigma[i][2] == 0, "observation %d: truth has sigma 0", i);
+        }
+    }
     CHECK(pub.publish_errors() == 0, "%lld publish errors", pub.publish_errors());
     // Content: the last samples against the world now (they were taken at
     // most one period earlier; everything is at rest by then).
