@@ -1,150 +1,39 @@
-/* Damped-least-squares inverse-Jacobian controller and the line reference. */
+/* Damped-least-squares inverse-Jacobian controller and the line reference.
+ * Rotation log/exp and the 6x6 solve are common/kin/so3.h. */
 #include "jctrl.h"
 
 #include <math.h>
 #include <string.h>
 
 #include "exec_limits.h"
-
-/* ---- small dense linear algebra (6x6, row-major) ---------------------- */
-
-/* Cholesky solve of the SPD system A x = b (A 6x6). Returns 0 or -1. */
-static int chol_solve6(const double A_in[36], const double b[6], double x[6])
-{
-    double L[36];
-    memset(L, 0, sizeof L);
-    for (int i = 0; i < 6; i++) {
-        for (int j = 0; j <= i; j++) {
-            double s = A_in[6 * i + j];
-            for (int k = 0; k < j; k++) s -= L[6 * i + k] * L[6 * j + k];
-            if (i == j) {
-                if (!(s > 0.0)) return -1;
-                L[6 * i + i] = sqrt(s);
-            } else {
-                L[6 * i + j] = s / L[6 * j + j];
-            }
-        }
-    }
-    double y[6];
-    for (int i = 0; i < 6; i++) {
-        double s = b[i];
-        for (int k = 0; k < i; k++) s -= L[6 * i + k] * y[k];
-        y[i] = s / L[6 * i + i];
-    }
-    for (int i = 5; i >= 0; i--) {
-        double s = y[i];
-        for (int k = i + 1; k < 6; k++) s -= L[6 * k + i] * x[k];
-        x[i] = s / L[6 * i + i];
-    }
-    return 0;
-}
-
-/* Smallest eigenvalue of a symmetric 6x6 matrix by cyclic Jacobi rotations
- * (a fixed number of sweeps: bounded time). */
-/* ---- rotations ---------------------------------------------------------- */
-
-/* Rotation vector of the 3x3 rotation R (row-major, stride 4 inside a pose). */
-static void rot_vec(const double R[9], double w[3])
-{
-    double tr = R[0] + R[4] + R[8];
-    double c = 0.5 * (tr - 1.0);
-    if (c > 1.0) c = 1.0;
-    if (c < -1.0) c = -1.0;
-    double angle = acos(c);
-    double v[3] = {R[7] - R[5], R[2] - R[6], R[3] - R[1]};   /* 2 sin(angle) axis */
-    if (angle < 1e-6) {
-        /* small angle: log R ~ (R - R^T)/2 */
-        w[0] = 0.5 * v[0];
-        w[1] = 0.5 * v[1];
-        w[2] = 0.5 * v[2];
-        return;
-    }
-    if (angle < M_PI - 1e-4) {
-        double k = angle / (2.0 * sin(angle));
-        w[0] = k * v[0];
-        w[1] = k * v[1];
-        w[2] = k * v[2];
-        return;
-    }
-    /* Near pi: axis from the diagonal of R = 2 a a^T - I + ..., sign from v. */
-    double a[3];
-    for (int i = 0; i < 3; i++) {
-        double d = 0.5 * (R[4 * i] + 1.0);
-        a[i] = d > 0.0 ? sqrt(d) : 0.0;
-    }
-    int imax = 0;
-    for (int i = 1; i < 3; i++)
-        if (a[i] > a[imax]) imax = i;
-    /* Fix the signs relative to the largest component using the off-diagonals. */
-    for (int i = 0; i < 3; i++) {
-        if (i == imax) continue;
-        double off = R[3 * imax + i] + R[3 * i + imax];   /* = 4 a_imax a_i (1 - cos) / 2 ... sign */
-        if (off < 0.0) a[i] = -a[i];
-    }
-    if (v[imax] < 0.0) {
-        a[0] = -a[0];
-        a[1] = -a[1];
-        a[2] = -a[2];
-    }
-    double n = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-    for (int i = 0; i < 3; i++) w[i] = angle * a[i] / n;
-}
-
-static void rot_of(const double T[16], double R[9])
-{
-    for (int r = 0; r < 3; r++)
-        for (int c = 0; c < 3; c++) R[3 * r + c] = T[4 * r + c];
-}
-
-/* R = exp([w]x) (Rodrigues). */
-static void rot_exp(const double w[3], double R[9])
-{
-    double th = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-    double a, b;
-    if (th < 1e-8) {
-        a = 1.0 - th * th / 6.0;
-        b = 0.5 - th * th / 24.0;
-    } else {
-        a = sin(th) / th;
-        b = (1.0 - cos(th)) / (th * th);
-    }
-    double K[9] = {0, -w[2], w[1], w[2], 0, -w[0], -w[1], w[0], 0};
-    double K2[9];
-    for (int r = 0; r < 3; r++)
-        for (int c = 0; c < 3; c++) {
-            double s = 0;
-            for (int k = 0; k < 3; k++) s += K[3 * r + k] * K[3 * k + c];
-            K2[3 * r + c] = s;
-        }
-    for (int i = 0; i < 9; i++) R[i] = (i % 4 == 0 ? 1.0 : 0.0) + a * K[i] + b * K2[i];
-}
+#include "kin/so3.h"
 
 void rot_log(const double T_a[16], const double T_b[16], double w[3])
 {
     double Ra[9], Rb[9], R[9];
-    rot_of(T_a, Ra);
-    rot_of(T_b, Rb);
+    kin_rot_of_pose(T_a, Ra);
+    kin_rot_of_pose(T_b, Rb);
     for (int r = 0; r < 3; r++)
         for (int c = 0; c < 3; c++) {
             double s = 0;
             for (int k = 0; k < 3; k++) s += Ra[3 * k + r] * Rb[3 * k + c];   /* Ra^T Rb */
             R[3 * r + c] = s;
         }
-    rot_vec(R, w);
+    kin_rot_log(R, w);
 }
 
 void rot_error_world(const double T_ref[16], const double T_meas[16], double e[3])
 {
     double Rr[9], Rm[9], R[9];
-    rot_of(T_ref, Rr);
-    rot_of(T_meas, Rm);
+    kin_rot_of_pose(T_ref, Rr);
+    kin_rot_of_pose(T_meas, Rm);
     for (int r = 0; r < 3; r++)
         for (int c = 0; c < 3; c++) {
             double s = 0;
             for (int k = 0; k < 3; k++) s += Rr[3 * r + k] * Rm[3 * c + k];   /* Rr Rm^T */
             R[3 * r + c] = s;
         }
-    rot_vec(R, e);
+    kin_rot_log(R, e);
 }
 
 /* ---- controller ----------------------------------------------------------- */
@@ -230,7 +119,7 @@ int jctrl_step(const jctrl_params_t *p, const double q_meas[UR5E_DOF], const dou
             A[6 * r + c] = s + (r == c ? lambda * lambda + 1e-12 : 0.0);
         }
     double y[6];
-    if (chol_solve6(A, v, y) != 0) return JCTRL_SINGULAR;
+    if (kin_solve6(A, v, y) != 0) return JCTRL_SINGULAR;
     double qd[UR5E_DOF];
     for (int j = 0; j < UR5E_DOF; j++) {
         double s = 0;
@@ -300,8 +189,8 @@ void line_ref_eval(const line_ref_t *lr, double s, double ds_dt, double T_ref[16
     } else {
         double w[3] = {s * lr->w_body_rad[0], s * lr->w_body_rad[1], s * lr->w_body_rad[2]};
         double dR[9], R0[9];
-        rot_exp(w, dR);
-        rot_of(lr->T0, R0);
+        kin_rot_exp(w, dR);
+        kin_rot_of_pose(lr->T0, R0);
         for (int r = 0; r < 3; r++) {
             for (int c = 0; c < 3; c++) {
                 double acc = 0;

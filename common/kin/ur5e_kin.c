@@ -7,6 +7,7 @@
  * through FK, polished by a few damped Newton steps when needed, and
  * duplicates (coinciding branches at singularities) are dropped. */
 #include "kin/ur5e_kin.h"
+#include "kin/so3.h"
 
 #include <math.h>
 #include <string.h>
@@ -248,60 +249,37 @@ static double wrap_pi(double a)
 }
 
 /* Error twist e (position, rotation vector) taking the current pose C to the
- * target pose T, both in the base frame, plus its norms. */
-static void pose_twist(const double C[16], const double T[16], double e[6], double *pos_err, double *rot_err)
+ * target pose T, both in the base frame. */
+static void pose_twist(const double C[16], const double T[16], double e[6])
 {
-    double M[9], vx, vy, vz, s, th, k;
+    double M[9];
     int r, c;
     e[0] = T[3] - C[3]; e[1] = T[7] - C[7]; e[2] = T[11] - C[11];
     /* M = R_T R_C^T: rotation from current to target in the base frame */
     for (r = 0; r < 3; r++)
         for (c = 0; c < 3; c++)
             M[3 * r + c] = T[4 * r + 0] * C[4 * c + 0] + T[4 * r + 1] * C[4 * c + 1] + T[4 * r + 2] * C[4 * c + 2];
-    vx = 0.5 * (M[7] - M[5]); vy = 0.5 * (M[2] - M[6]); vz = 0.5 * (M[3] - M[1]);
-    s = sqrt(vx * vx + vy * vy + vz * vz);
-    th = atan2(s, 0.5 * (M[0] + M[4] + M[8] - 1.0));
-    k = (s > 1e-300) ? th / s : 1.0;
-    e[3] = k * vx; e[4] = k * vy; e[5] = k * vz;
-    *pos_err = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
-    *rot_err = th;
+    kin_rot_log(M, e + 3);
 }
 
-/* Solves (J^T J + lambda I) dq = J^T e with Gaussian elimination (6x6). */
+/* Solves (J^T J + lambda I) dq = J^T e (6x6). */
 static int damped_step(const double J[36], const double e[6], double lambda, double dq[6])
 {
-    double A[6][7];
+    double A[36], b[6];
     int r, c, k;
     for (r = 0; r < 6; r++) {
         for (c = 0; c < 6; c++) {
             double s = 0.0;
             for (k = 0; k < 6; k++) s += J[6 * k + r] * J[6 * k + c];
-            A[r][c] = s + (r == c ? lambda : 0.0);
+            A[6 * r + c] = s + (r == c ? lambda : 0.0);
         }
         {
             double s = 0.0;
             for (k = 0; k < 6; k++) s += J[6 * k + r] * e[k];
-            A[r][6] = s;
+            b[r] = s;
         }
     }
-    for (c = 0; c < 6; c++) {
-        int piv = c;
-        for (r = c + 1; r < 6; r++)
-            if (fabs(A[r][c]) > fabs(A[piv][c])) piv = r;
-        if (!(fabs(A[piv][c]) > 1e-300)) return -1;
-        if (piv != c)
-            for (k = 0; k < 7; k++) { double t = A[c][k]; A[c][k] = A[piv][k]; A[piv][k] = t; }
-        for (r = c + 1; r < 6; r++) {
-            double f = A[r][c] / A[c][c];
-            for (k = c; k < 7; k++) A[r][k] -= f * A[c][k];
-        }
-    }
-    for (r = 5; r >= 0; r--) {
-        double s = A[r][6];
-        for (k = r + 1; k < 6; k++) s -= A[r][k] * dq[k];
-        dq[r] = s / A[r][r];
-    }
-    return 0;
+    return kin_solve6(A, b, dq);
 }
 
 /* Pose error of q against T; max of position [m] and angle [rad]. */
@@ -319,9 +297,9 @@ static void ik_polish(double q[UR5E_DOF], const double T[16])
     double best = ik_residual(q, T);
     int it, i;
     for (it = 0; it < IK_POLISH_ITERS && best > IK_POLISH_TOL; it++) {
-        double F[16], J[36], e[6], dq[6], qn[UR5E_DOF], pe, re, res;
+        double F[16], J[36], e[6], dq[6], qn[UR5E_DOF], res;
         ur5e_fk(q, F);
-        pose_twist(F, T, e, &pe, &re);
+        pose_twist(F, T, e);
         ur5e_jacobian(q, NULL, J);
         if (damped_step(J, e, 1e-14, dq) != 0) return;
         for (i = 0; i < UR5E_DOF; i++) qn[i] = q[i] + dq[i];
