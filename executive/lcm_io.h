@@ -12,10 +12,11 @@
 #include "lcmtypes/ur5e_msgs_executive_command_t.h"
 #include "lcmtypes/ur5e_msgs_executive_status_t.h"
 #include "lcmtypes/ur5e_msgs_joint_state_t.h"
+#include "lcm_channels.h"
 
-#define LCM_IO_CHANNEL_STATUS      "EXEC_STATUS"
-#define LCM_IO_CHANNEL_COMMAND     "EXEC_COMMAND"
-#define LCM_IO_CHANNEL_JOINT_STATE "UR5E_JOINT_STATE"
+#define LCM_IO_CHANNEL_STATUS      LCM_CHANNEL_EXEC_STATUS
+#define LCM_IO_CHANNEL_COMMAND     LCM_CHANNEL_EXEC_COMMAND
+#define LCM_IO_CHANNEL_JOINT_STATE LCM_CHANNEL_UR5E_JOINT_STATE
 #define LCM_IO_BUF_BYTES           4096   /* largest encoded message [bytes] */
 #define LCM_IO_MAX_HANDLE_PER_POLL 8      /* messages handled per poll at most */
 

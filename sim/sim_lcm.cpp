@@ -6,6 +6,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "lcm_channels.h"
 #include "ur5e_msgs/joint_state_t.hpp"
 #include "ur5e_msgs/piece_observations_t.hpp"
 #include "ur5e_msgs/piece_poses_t.hpp"
@@ -64,7 +65,7 @@ void LcmPublisher::update(const World &w, const Node *node, int mode, double wal
         m.gripper_rotation = g.rot_rad;
         m.gripper_force = g.force_n;
         m.gripper_status = (int8_t)(node ? node->grip_status() : 0);
-        if (lcm_->publish("SIM_JOINT_STATE", &m) == 0) published_++; else errors_++;
+        if (lcm_->publish(LCM_CHANNEL_SIM_JOINT_STATE, &m) == 0) published_++; else errors_++;
     }
     if (t + 1e-9 >= next_pieces_) {
         next_pieces_ = t + PIECES_PERIOD_S - 1e-9;
@@ -85,7 +86,7 @@ void LcmPublisher::update(const World &w, const Node *node, int mode, double wal
             m.held[i] = (int8_t)(w.gripper().held_piece == i);
             m.at_rest[i] = (int8_t)w.monitor().at_rest(i);
         }
-        if (lcm_->publish("SIM_PIECE_POSES", &m) == 0) published_++; else errors_++;
+        if (lcm_->publish(LCM_CHANNEL_SIM_PIECE_POSES, &m) == 0) published_++; else errors_++;
         publish_observations(w, ut);
     }
     if (t + 1e-9 >= next_status_) {
@@ -113,7 +114,7 @@ void LcmPublisher::update(const World &w, const Node *node, int mode, double wal
             m.last_sync_counter = -1;
         }
         m.unplanned_contacts = (int32_t)w.monitor().unplanned_total();
-        if (lcm_->publish("SIM_STATUS", &m) == 0) published_++; else errors_++;
+        if (lcm_->publish(LCM_CHANNEL_SIM_STATUS, &m) == 0) published_++; else errors_++;
     }
 }
 
@@ -137,7 +138,7 @@ void LcmPublisher::publish_observations(const World &w, int64_t ut)
         for (int k = 0; k < 3; k++) m.position[i][k] = T.translation()(k);
         for (int k = 0; k < 4; k++) m.orientation[i][k] = q[k];
     }
-    if (lcm_->publish("PIECE_OBSERVATIONS", &m) == 0) published_++; else errors_++;
+    if (lcm_->publish(LCM_CHANNEL_PIECE_OBSERVATIONS, &m) == 0) published_++; else errors_++;
 }
 
 }  // namespace sim

@@ -9,6 +9,7 @@
 
 #include <lcm/lcm.h>
 
+#include "lcm_channels.h"
 #include "lcmtypes/ur5e_msgs_executive_command_t.h"
 
 int main(int argc, char **argv)
@@ -46,7 +47,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "exec-cmd: lcm_create(%s) failed\n", url ? url : "default URL");
         return 1;
     }
-    int rc = ur5e_msgs_executive_command_t_publish(lcm, "EXEC_COMMAND", &m);
+    int rc = ur5e_msgs_executive_command_t_publish(lcm, LCM_CHANNEL_EXEC_COMMAND, &m);
     lcm_destroy(lcm);
     if (rc != 0) {
         fprintf(stderr, "exec-cmd: publish failed\n");

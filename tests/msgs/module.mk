@@ -53,3 +53,6 @@ $(MSGS_TEST_DIR)/test_can_cpp: $(call objs,tests/msgs/test_can_cpp.cpp) $(LIB_CA
 
 TESTS     += $(MSGS_TEST_DIR)/test_can_cpp
 TEST_DEPS += $(MSGS_TEST_DIR)/test_can_cpp
+
+# msgs/lcm_channels.h and msgs/lcm_channels.py agree, and match LCM_CHANNELS.md.
+TESTS     += tests/msgs/test_lcm_channels.py

@@ -2,6 +2,7 @@
  * type is published on its channel (msgs/LCM_CHANNELS.md) and received back
  * by a subscriber in the same process, fields intact. Run only through
  * test_lcm_pubsub.sh, which puts it in a private network namespace. */
+#include "lcm_channels.h"
 #include "lcmtypes/ur5e_msgs_executive_command_t.h"
 #include "lcmtypes/ur5e_msgs_executive_status_t.h"
 #include "lcmtypes/ur5e_msgs_joint_state_t.h"
@@ -26,32 +27,32 @@ static ur5e_msgs_sim_status_t sent_sim;
 static void on_js(const lcm_recv_buf_t *rb, const char *ch, const ur5e_msgs_joint_state_t *m, void *u)
 {
     (void)rb; (void)u;
-    got_js = !strcmp(ch, "UR5E_JOINT_STATE") && m->tick == sent_js.tick &&
+    got_js = !strcmp(ch, LCM_CHANNEL_UR5E_JOINT_STATE) && m->tick == sent_js.tick &&
              !memcmp(m->position, sent_js.position, sizeof m->position) &&
              m->gripper_width == sent_js.gripper_width ? 1 : -1;
 }
 static void on_status(const lcm_recv_buf_t *rb, const char *ch, const ur5e_msgs_executive_status_t *m, void *u)
 {
     (void)rb; (void)u;
-    got_status = !strcmp(ch, "EXEC_STATUS") && m->state == sent_status.state &&
+    got_status = !strcmp(ch, LCM_CHANNEL_EXEC_STATUS) && m->state == sent_status.state &&
                  !strcmp(m->fault_text, sent_status.fault_text) &&
                  m->wake_latency_max_us == sent_status.wake_latency_max_us ? 1 : -1;
 }
 static void on_cmd(const lcm_recv_buf_t *rb, const char *ch, const ur5e_msgs_executive_command_t *m, void *u)
 {
     (void)rb; (void)u;
-    got_cmd = !strcmp(ch, "EXEC_COMMAND") && m->command == sent_cmd.command && m->seq == sent_cmd.seq ? 1 : -1;
+    got_cmd = !strcmp(ch, LCM_CHANNEL_EXEC_COMMAND) && m->command == sent_cmd.command && m->seq == sent_cmd.seq ? 1 : -1;
 }
 static void on_pieces(const lcm_recv_buf_t *rb, const char *ch, const ur5e_msgs_piece_poses_t *m, void *u)
 {
     (void)rb; (void)u;
-    got_pieces = !strcmp(ch, "SIM_PIECE_POSES") && m->count == sent_pieces.count &&
+    got_pieces = !strcmp(ch, LCM_CHANNEL_SIM_PIECE_POSES) && m->count == sent_pieces.count &&
                  !strcmp(m->name[1], "L") && !memcmp(m->orientation, sent_pieces.orientation, sizeof m->orientation) ? 1 : -1;
 }
 static void on_sim(const lcm_recv_buf_t *rb, const char *ch, const ur5e_msgs_sim_status_t *m, void *u)
 {
     (void)rb; (void)u;
-    got_sim = !strcmp(ch, "SIM_STATUS") && m->step_count == sent_sim.step_count ? 1 : -1;
+    got_sim = !strcmp(ch, LCM_CHANNEL_SIM_STATUS) && m->step_count == sent_sim.step_count ? 1 : -1;
 }
 
 /* Handles incoming messages until *flag is set or the timeout passes. */
@@ -77,41 +78,41 @@ int main(void)
     fill_sim_status(&sent_sim);
     /* lcm_destroy does not free the generated subscriptions: unsubscribe each */
     ur5e_msgs_joint_state_t_subscription_t *s_js =
-        ur5e_msgs_joint_state_t_subscribe(lcm, "UR5E_JOINT_STATE", on_js, NULL);
+        ur5e_msgs_joint_state_t_subscribe(lcm, LCM_CHANNEL_UR5E_JOINT_STATE, on_js, NULL);
     ur5e_msgs_executive_status_t_subscription_t *s_status =
-        ur5e_msgs_executive_status_t_subscribe(lcm, "EXEC_STATUS", on_status, NULL);
+        ur5e_msgs_executive_status_t_subscribe(lcm, LCM_CHANNEL_EXEC_STATUS, on_status, NULL);
     ur5e_msgs_executive_command_t_subscription_t *s_cmd =
-        ur5e_msgs_executive_command_t_subscribe(lcm, "EXEC_COMMAND", on_cmd, NULL);
+        ur5e_msgs_executive_command_t_subscribe(lcm, LCM_CHANNEL_EXEC_COMMAND, on_cmd, NULL);
     ur5e_msgs_piece_poses_t_subscription_t *s_pieces =
-        ur5e_msgs_piece_poses_t_subscribe(lcm, "SIM_PIECE_POSES", on_pieces, NULL);
+        ur5e_msgs_piece_poses_t_subscribe(lcm, LCM_CHANNEL_SIM_PIECE_POSES, on_pieces, NULL);
     ur5e_msgs_sim_status_t_subscription_t *s_sim =
-        ur5e_msgs_sim_status_t_subscribe(lcm, "SIM_STATUS", on_sim, NULL);
+        ur5e_msgs_sim_status_t_subscribe(lcm, LCM_CHANNEL_SIM_STATUS, on_sim, NULL);
     tap_begin("lcm pub/sub: subscribe to every channel");
     CHECK(s_js && s_status && s_cmd && s_pieces && s_sim, "a subscribe failed");
     tap_end();
 
     tap_begin("lcm pub/sub: UR5E_JOINT_STATE joint_state_t received intact");
-    CHECK(ur5e_msgs_joint_state_t_publish(lcm, "UR5E_JOINT_STATE", &sent_js) == 0, "publish");
+    CHECK(ur5e_msgs_joint_state_t_publish(lcm, LCM_CHANNEL_UR5E_JOINT_STATE, &sent_js) == 0, "publish");
     wait_for(lcm, &got_js);
     CHECK(got_js == 1, got_js ? "fields differ" : "not received");
     tap_end();
     tap_begin("lcm pub/sub: EXEC_STATUS executive_status_t received intact");
-    CHECK(ur5e_msgs_executive_status_t_publish(lcm, "EXEC_STATUS", &sent_status) == 0, "publish");
+    CHECK(ur5e_msgs_executive_status_t_publish(lcm, LCM_CHANNEL_EXEC_STATUS, &sent_status) == 0, "publish");
     wait_for(lcm, &got_status);
     CHECK(got_status == 1, got_status ? "fields differ" : "not received");
     tap_end();
     tap_begin("lcm pub/sub: EXEC_COMMAND executive_command_t received intact");
-    CHECK(ur5e_msgs_executive_command_t_publish(lcm, "EXEC_COMMAND", &sent_cmd) == 0, "publish");
+    CHECK(ur5e_msgs_executive_command_t_publish(lcm, LCM_CHANNEL_EXEC_COMMAND, &sent_cmd) == 0, "publish");
     wait_for(lcm, &got_cmd);
     CHECK(got_cmd == 1, got_cmd ? "fields differ" : "not received");
     tap_end();
     tap_begin("lcm pub/sub: SIM_PIECE_POSES piece_poses_t received intact");
-    CHECK(ur5e_msgs_piece_poses_t_publish(lcm, "SIM_PIECE_POSES", &sent_pieces) == 0, "publish");
+    CHECK(ur5e_msgs_piece_poses_t_publish(lcm, LCM_CHANNEL_SIM_PIECE_POSES, &sent_pieces) == 0, "publish");
     wait_for(lcm, &got_pieces);
     CHECK(got_pieces == 1, got_pieces ? "fields differ" : "not received");
     tap_end();
     tap_begin("lcm pub/sub: SIM_STATUS sim_status_t received intact");
-    CHECK(ur5e_msgs_sim_status_t_publish(lcm, "SIM_STATUS", &sent_sim) == 0, "publish");
+    CHECK(ur5e_msgs_sim_status_t_publish(lcm, LCM_CHANNEL_SIM_STATUS, &sent_sim) == 0, "publish");
     wait_for(lcm, &got_sim);
     CHECK(got_sim == 1, got_sim ? "fields differ" : "not received");
     tap_end();

@@ -8,6 +8,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "lcm_channels.h"
 #include "sim/sim_lcm.hpp"
 #include "sim/sim_world.hpp"
 #include "sim_test_scene.hpp"
@@ -63,10 +64,10 @@ int main()
         return tap_done();
     }
     Rx rx;
-    sub.subscribeFunction("SIM_JOINT_STATE", &on_joint, &rx);
-    sub.subscribeFunction("SIM_PIECE_POSES", &on_pieces, &rx);
-    sub.subscribeFunction("SIM_STATUS", &on_status, &rx);
-    sub.subscribeFunction("PIECE_OBSERVATIONS", &on_obs, &rx);
+    sub.subscribeFunction(LCM_CHANNEL_SIM_JOINT_STATE, &on_joint, &rx);
+    sub.subscribeFunction(LCM_CHANNEL_SIM_PIECE_POSES, &on_pieces, &rx);
+    sub.subscribeFunction(LCM_CHANNEL_SIM_STATUS, &on_status, &rx);
+    sub.subscribeFunction(LCM_CHANNEL_PIECE_OBSERVATIONS, &on_obs, &rx);
     scene::Scene sc = simtest::make_scene(simtest::seven_pieces_yaml(0.3, -0.3));
     // The robot base moved and turned in the world: observations are in its frame.
     sc.robot_base = Eigen::Translation3d(0.05, -0.02, 0.0) * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ());

@@ -97,7 +97,8 @@ def main(argv=None):
         q, w, r = f(s)
         utime = T0_US + int(round(t * 1e6))
 
-        for channel, src in (("UR5E_JOINT_STATE", joint_state_t.SOURCE_EXECUTIVE), ("SIM_JOINT_STATE", joint_state_t.SOURCE_SIM)):
+        for channel, src in ((V.CHANNELS.UR5E_JOINT_STATE, joint_state_t.SOURCE_EXECUTIVE),
+                             (V.CHANNELS.SIM_JOINT_STATE, joint_state_t.SOURCE_SIM)):
             m = joint_state_t()
             m.utime, m.source, m.tick = utime, src, tick
             m.position_cmd = [float(x) for x in q]
@@ -122,8 +123,8 @@ def main(argv=None):
             m.orientation[j] = [float(x) for x in V.quat_from_pose(Tw)]
             m.held[j] = 1 if held and held[0] == p else 0
             m.at_rest[j] = 0 if m.held[j] else 1
-        put(t, "SIM_PIECE_POSES", m, {"utime": utime, "count": m.count,
-                                      "positions": {p: m.position[j] for j, p in enumerate(present)}})
+        put(t, V.CHANNELS.SIM_PIECE_POSES, m, {"utime": utime, "count": m.count,
+                                                 "positions": {p: m.position[j] for j, p in enumerate(present)}})
 
         e = executive_status_t()
         e.utime = utime
@@ -133,7 +134,7 @@ def main(argv=None):
         e.segment_index, e.segment_count, e.segment_kind = si, nseg, kind
         e.segment_progress, e.plan_progress = s, (t / total if total > 0 else 1.0)
         e.period_us, e.tick_count = 2000, tick
-        put(t, "EXEC_STATUS", e, {"utime": utime, "segment_index": si, "state": e.state})
+        put(t, V.CHANNELS.EXEC_STATUS, e, {"utime": utime, "segment_index": si, "state": e.state})
 
         if t >= next_status - 1e-9:
             ss = sim_status_t()
@@ -142,12 +143,12 @@ def main(argv=None):
             ss.sync_count, ss.last_sync_counter = tick, tick % 65536
             ss.real_time_factor = 1.0
             ss.arm_state = ss.gripper_state = 2
-            put(t, "SIM_STATUS", ss, {"utime": utime, "step_count": ss.step_count})
+            put(t, V.CHANNELS.SIM_STATUS, ss, {"utime": utime, "step_count": ss.step_count})
             next_status += 0.1
         while commands and t >= commands[0][0]:
             c = executive_command_t()
             c.utime, c.command, c.seq, c.sender = utime, commands[0][1], 3 - len(commands), "viz-test"
-            put(t, "EXEC_COMMAND", c, {"utime": utime, "command": c.command, "seq": c.seq})
+            put(t, V.CHANNELS.EXEC_COMMAND, c, {"utime": utime, "command": c.command, "seq": c.seq})
             commands.pop(0)
         tick += 1
     log.close()

@@ -52,7 +52,7 @@ def main():
             T_tcp = V.fk(q) @ plan.tcp
             grasp.setdefault(seg["piece"], []).append(np.linalg.inv(T_tcp) @ plan.parts[(seg["piece"], seg["k"])])
     js = read_csv(os.path.join(a.csvdir, "joint_state.csv"))
-    js = [r for r in js if r["channel"] == "SIM_JOINT_STATE"]
+    js = [r for r in js if r["channel"] == V.CHANNELS.SIM_JOINT_STATE]
     js_t = np.array([int(r["utime"]) for r in js])
     js_q = np.array([[float(r["position_J%d" % j]) for j in range(1, 7)] for r in js])
     js_rot = np.array([float(r["gripper_rotation"]) for r in js])

@@ -46,11 +46,11 @@ def read_log(path, joint_channel):
             if ev.channel == joint_channel and fp == fp_js:
                 m = joint_state_t.decode(ev.data)
                 joints.append((m.utime, np.array(m.position), m.gripper_width))
-            elif ev.channel == "SIM_PIECE_POSES" and fp == fp_pp:
+            elif ev.channel == V.CHANNELS.SIM_PIECE_POSES and fp == fp_pp:
                 m = piece_poses_t.decode(ev.data)
                 pieces.append((m.utime, [(m.name[j], np.array(m.position[j]), np.array(m.orientation[j]), m.held[j])
                                          for j in range(max(0, min(int(m.count), 7)))], m.sim_time))
-            elif ev.channel == "EXEC_STATUS" and fp == fp_es:
+            elif ev.channel == V.CHANNELS.EXEC_STATUS and fp == fp_es:
                 m = executive_status_t.decode(ev.data)
                 status.append((m.utime, m.state, m.segment_index, m.segment_count))
         log.close()
@@ -82,7 +82,7 @@ def frame_times(t0, t1, fps, speed, max_frames):
 STATE_NAMES = {0: "INIT", 1: "READY", 2: "RUNNING", 3: "PAUSED", 4: "DONE", 5: "FAULT", 6: "ESTOP"}
 
 
-def render(scene, log_path, out, fps=10, max_frames=150, speed=4.0, joint_channel="SIM_JOINT_STATE", dpi=80, size_in=6.0):
+def render(scene, log_path, out, fps=10, max_frames=150, speed=4.0, joint_channel=V.CHANNELS.SIM_JOINT_STATE, dpi=80, size_in=6.0):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -149,7 +149,7 @@ def main(argv=None):
     ap.add_argument("--fps", type=float, default=10)
     ap.add_argument("--max-frames", type=int, default=150)
     ap.add_argument("--speed", type=float, default=4.0, help="playback speed-up over the log's time")
-    ap.add_argument("--joint-channel", default="SIM_JOINT_STATE")
+    ap.add_argument("--joint-channel", default=V.CHANNELS.SIM_JOINT_STATE)
     ap.add_argument("--dpi", type=int, default=80)
     ap.add_argument("--size", type=float, default=6.0, help="frame width [inch]")
     a = ap.parse_args(argv)

@@ -16,6 +16,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import vizlib  # noqa: E402,F401  (puts the generated types on sys.path)
 from ur5e_msgs import executive_status_t  # noqa: E402
+from lcm_channels import EXEC_STATUS  # noqa: E402
 
 SYNC = b"\xed\xa1\xda\x01"
 TAIL_BYTES = 256 * 1024
@@ -37,7 +38,7 @@ def last_status(path):
             i = buf.find(SYNC, i + 1)  # a sync word inside data, or the event still being written
             continue
         chan = buf[i + HEADER.size:i + HEADER.size + clen]
-        if chan == b"EXEC_STATUS":
+        if chan == EXEC_STATUS.encode():
             try:
                 last = executive_status_t.decode(buf[i + HEADER.size + clen:end])
             except ValueError:

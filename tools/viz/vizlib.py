@@ -22,6 +22,11 @@ GEN_PYTHON = os.path.join(BUILD_DIR, "gen", "python")
 LIBKIN_SO = os.path.join(BUILD_DIR, "lib", "libkin_viz.so")
 if GEN_PYTHON not in sys.path:
     sys.path.insert(0, GEN_PYTHON)
+# msgs/lcm_channels.py, the channel names (twin of msgs/lcm_channels.h)
+MSGS_DIR = os.path.join(REPO, "msgs")
+if MSGS_DIR not in sys.path:
+    sys.path.insert(0, MSGS_DIR)
+import lcm_channels as CHANNELS  # noqa: E402
 
 DOF = 6
 MAX_SHAPES = 12
