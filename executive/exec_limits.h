@@ -58,12 +58,8 @@
 #define EXEC_LOCKSTEP_TIMEOUT_MS_DEFAULT 5000
 /* Lockstep start-up: a SYNC not answered within this is followed by the next [ms]. */
 #define EXEC_LOCKSTEP_STARTUP_RETRY_MS 500
-/* Heartbeats are paced by wall clocks in both modes. A lockstep replay runs
- * the sim far slower than real time in an emulated VM, where a whole-VM stall
- * of a few hundred ms looks like a lost heartbeat; there a dead sim is found
- * by the feedback timeout anyway, so lockstep judges heartbeats with this
- * (real time keeps the protocol's UR5E_CAN_HEARTBEAT_TIMEOUT_MS). */
-#define EXEC_LOCKSTEP_HEARTBEAT_TIMEOUT_MS 2000
+/* Heartbeat timeouts: UR5E_CAN_HEARTBEAT_TIMEOUT_MS (real time) and
+ * UR5E_CAN_LOCKSTEP_HEARTBEAT_TIMEOUT_MS (lockstep), both in msgs/can/ur5e_can.h. */
 
 /* Joint following error: |last setpoint sent - measured position| of every
  * joint, checked by the limit layer on each setpoint while moving (RUNNING,

@@ -3,7 +3,7 @@
  *   executive --can IFACE PLAN [--rate HZ] [--lockstep] [--realtime-priority enforce|try|off]
  *             [--lcm URL | --no-lcm] [--feedback-timeout-ms MS] [--recorder PATH] [--telemetry-every N]
  *             [--heartbeat-timeout-ms MS]   (default: UR5E_CAN_HEARTBEAT_TIMEOUT_MS in real time,
- *                                            EXEC_LOCKSTEP_HEARTBEAT_TIMEOUT_MS in lockstep)
+ *                                            UR5E_CAN_LOCKSTEP_HEARTBEAT_TIMEOUT_MS in lockstep)
  *             [--speed-scale F]   0 < F <= 1, default 1: joint segments with velocity limits x F and
  *                                 acceleration limits x F^2, lines at speed x F (exec_core_init_scaled)
  *             [--latency-out FILE] loop timing histograms as JSON at exit (run.h)
@@ -128,7 +128,7 @@ int main(int argc, char **argv)
         }
     }
     if (opt.heartbeat_timeout_ms == 0)
-        opt.heartbeat_timeout_ms = opt.lockstep ? EXEC_LOCKSTEP_HEARTBEAT_TIMEOUT_MS : (int)UR5E_CAN_HEARTBEAT_TIMEOUT_MS;
+        opt.heartbeat_timeout_ms = opt.lockstep ? (int)UR5E_CAN_LOCKSTEP_HEARTBEAT_TIMEOUT_MS : (int)UR5E_CAN_HEARTBEAT_TIMEOUT_MS;
     /* UR5E_JOINT_STATE: every tick in real time; in lockstep decimated to the
      * channel's floor (msgs/LCM_CHANNELS.md: >= 100 Hz of loop time). Under an
      * emulated VM each multicast datagram costs the executive milliseconds (its

@@ -42,10 +42,6 @@ const int EXIT_BLOWUP = 3;   // the physics left the physical (World::blowup): n
 const int DEFAULT_RCVBUF_BYTES = 4 << 20;     // socket receive buffer asked for [bytes]
 const double MAX_POLL_WAIT_S = 0.1;           // longest sleep between wall-clock duties [s]
 const double REALTIME_MAX_LAG_S = 0.1;        // real time: further behind than this, skip ahead [s]
-// In lockstep the wall clock says little about either process (an emulator
-// runs the ticks far slower than real time), so the executive counts as lost
-// only after this long without its heartbeat; real time uses the protocol's.
-const double LOCKSTEP_HEARTBEAT_TIMEOUT_S = 2.0;
 
 struct Options {
     std::string scene;
@@ -321,7 +317,7 @@ int main(int argc, char **argv)
         np.emcy_on_contact = o.emcy_on_contact;
         np.initial_grip_width_m = o.gripper_width_m;
         np.heartbeat_timeout_s = o.heartbeat_timeout_s > 0 ? o.heartbeat_timeout_s
-                                 : (o.lockstep ? LOCKSTEP_HEARTBEAT_TIMEOUT_S : UR5E_CAN_HEARTBEAT_TIMEOUT_MS / 1000.0);
+                                 : (o.lockstep ? UR5E_CAN_LOCKSTEP_HEARTBEAT_TIMEOUT_MS / 1000.0 : UR5E_CAN_HEARTBEAT_TIMEOUT_MS / 1000.0);
         try {
             node.reset(new sim::Node(w, np, wall_now_s()));
         } catch (const std::exception &e) {

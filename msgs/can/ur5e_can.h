@@ -94,6 +94,8 @@ extern "C" {
 #define UR5E_CAN_HEARTBEAT_RATE_HZ 10u
 /* A node whose heartbeat is missing this long is lost (3 periods + margin). */
 #define UR5E_CAN_HEARTBEAT_TIMEOUT_MS 350u
+/* Lockstep default on both ends [ms]: an emulated VM's stalls are not losses (CAN_PROTOCOL.md). */
+#define UR5E_CAN_LOCKSTEP_HEARTBEAT_TIMEOUT_MS 2000u
 
 /* ---- Enumerations --------------------------------------------------------- */
 /* NMT commands (exec -> node). */
