@@ -50,7 +50,7 @@ $(BENCH_BIN)/link_cost: $(call objs,$(BENCH_LINK_SRCS)) $(LIB_CANPROTO)
 	$(CC) $(LDSAN) -o $@ $^
 
 BENCH_PEER_SRCS := bench/servo_peer.c
-$(BENCH_BIN)/servo_peer: $(call objs,$(BENCH_PEER_SRCS)) $(LIB_WPF) $(LIB_CANPROTO) $(LIB_KIN)
+$(BENCH_BIN)/servo_peer: $(call objs,$(BENCH_PEER_SRCS)) $(LIB_WPF) $(LIB_CANPROTO) $(LIB_KIN) $(LIB_SIG)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDSAN) -o $@ $^ -lm
 

@@ -45,6 +45,7 @@
 #include "can/can_link.h"
 #include "can/ur5e_can.h"
 #include "kin/gripper.h"
+#include "sig/sig_stop.h"
 #include "wpf/wpf.h"
 
 /* The sim's finger and pad motor rate clamps (sim/sim_world.hpp,
@@ -57,13 +58,6 @@
 #define PEER_RX_BATCH         64       /* frames read per wake-up before the heartbeat check */
 
 #define NSEC_PER_SEC 1000000000LL
-
-static volatile sig_atomic_t g_stop;   /* set by SIGINT/SIGTERM */
-
-static void on_signal(int sig)
-{
-    g_stop = sig;
-}
 
 typedef struct {
     uint8_t state;                       /* UR5E_CAN_STATE_* (both nodes move together) */
@@ -332,16 +326,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "servo_peer: --can %s\n", why);
         return 1;
     }
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    struct sigaction ign;
-    memset(&ign, 0, sizeof ign);
-    ign.sa_handler = SIG_IGN;
-    sigemptyset(&ign.sa_mask);
-    if (sigaction(SIGINT, &sa, NULL) != 0 || sigaction(SIGTERM, &sa, NULL) != 0 ||
-        sigaction(SIGPIPE, &ign, NULL) != 0) {
+    if (sig_stop_install(SIG_STOP_IGNORE_SIGPIPE) != 0) {
         fprintf(stderr, "servo_peer: sigaction: %s\n", strerror(errno));
         close(link.fd);
         return 1;
@@ -351,7 +336,7 @@ int main(int argc, char **argv)
     const int64_t exec_lost_ns = (int64_t)UR5E_CAN_HEARTBEAT_TIMEOUT_MS * 1000000LL;
     int rc = 0, closed = 0;
     p.next_hb_ns = now_ns();
-    while (!g_stop && !closed && rc == 0) {
+    while (!sig_stop_received && !closed && rc == 0) {
         int64_t t = now_ns();
         if (t >= p.next_hb_ns) {
             if (send_heartbeats(link.fd, spec, &p) != 0 && !p.link_gone) {
@@ -412,7 +397,7 @@ int main(int argc, char **argv)
     if (!quiet)
         printf("servo_peer: %s; %lld SYNCs answered, %lld after the link closed, %lld frames in (%u rejected), "
                "%lld out, state %u\n",
-               closed ? "link closed by the executive" : g_stop ? "stopped by signal" : "stopped on an error",
+               closed ? "link closed by the executive" : sig_stop_received ? "stopped by signal" : "stopped on an error",
                (long long)p.syncs, (long long)p.syncs_unanswered, (long long)p.rx_frames, (unsigned)p.rx_rejected, (long long)p.tx_frames,
                (unsigned)p.state);
     return rc;

@@ -21,6 +21,7 @@
 #include "lcm_io.h"
 #include "plan_load.h"
 #include "recorder.h"
+#include "sig/sig_stop.h"
 
 /* Large state in static storage: taken before the loop, never freed. */
 static wpf_plan_t g_plan;
@@ -31,9 +32,6 @@ static lcm_io_t g_lcm;
 static recorder_t g_recorder;
 static int g_cpu_latency_fd = -1;   /* the PM QoS request while the loop runs (rt.h), -1 when not held */
 
-static volatile sig_atomic_t g_signal = 0;   /* the signal that asked us to stop, 0 = none */
-
-static void on_signal(int signo) { g_signal = signo; }
 
 typedef struct {
     double lat_min_us, lat_max_us, lat_sum_us;   /* wake-up latency (real time) or feedback wait (lockstep) [us] */
@@ -505,18 +503,9 @@ int run_executive(const run_options_t *opt)
     }
     recorder_init(&g_recorder);
 
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
     /* SIGPIPE ignored: a write to an fd: link whose peer has left fails with
      * EPIPE (reported, then the usual bus-loss path) instead of killing us. */
-    struct sigaction ign;
-    memset(&ign, 0, sizeof ign);
-    ign.sa_handler = SIG_IGN;
-    sigemptyset(&ign.sa_mask);
-    if (sigaction(SIGINT, &sa, NULL) != 0 || sigaction(SIGTERM, &sa, NULL) != 0 ||
-        sigaction(SIGPIPE, &ign, NULL) != 0) {
+    if (sig_stop_install(SIG_STOP_IGNORE_SIGPIPE) != 0) {
         fprintf(stderr, "executive: sigaction: %s\n", strerror(errno));
         lcm_io_close(&g_lcm);
         can_io_close(&g_can);
@@ -568,7 +557,7 @@ int run_executive(const run_options_t *opt)
             struct timespec dl;
             ts_from_ns(deadline_ns, &dl);
             int s;
-            while ((s = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &dl, NULL)) == EINTR && !g_signal) {
+            while ((s = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &dl, NULL)) == EINTR && !sig_stop_received) {
             }
             if (s != 0 && s != EINTR) {
                 fprintf(stderr, "executive: clock_nanosleep: %s\n", strerror(s));
@@ -638,8 +627,8 @@ int run_executive(const run_options_t *opt)
         if (lcm_io_poll(&g_lcm) < 0) io_failed = 1;
         hist_add(&g_phase_hist[PHASE_LCM_RX], can_io_now_ns() - can_rx_end_ns);
         exec_cmd_t cmd = lcm_io_take_command(&g_lcm);
-        if (g_signal && !fsm_is_terminal(g_core.fsm.state))
-            exec_core_fault(&g_core, EXEC_FAULT_SIGNAL, 0, 0, "stopped by signal %d", (int)g_signal);
+        if (sig_stop_received && !fsm_is_terminal(g_core.fsm.state))
+            exec_core_fault(&g_core, EXEC_FAULT_SIGNAL, 0, 0, "stopped by signal %d", (int)sig_stop_received);
         if (io_failed && !fsm_is_terminal(g_core.fsm.state))
             exec_core_fault(&g_core, EXEC_FAULT_CAN_IO, 0, 0, "CAN/LCM I/O failed (see the message above)");
 

@@ -22,8 +22,8 @@ $(LIB_SIM): $(call objs,$(SIM_LIB_SRCS))
 SIM_WORLD_LIBS := $(LIB_SIM) $(LIB_SCENE) $(LIB_KIN) $(LIB_CANPROTO) $(LIB_IO)
 SIM_WORLD_LDLIBS := $(call pc_libs,ode yaml-cpp) -lm
 
-$(BIN)/sim: $(call objs,$(SIM_MAIN_SRCS)) $(SIM_WORLD_LIBS)
+$(BIN)/sim: $(call objs,$(SIM_MAIN_SRCS)) $(SIM_WORLD_LIBS) $(LIB_SIG)
 	@mkdir -p $(dir $@)
-	$(CXX) $(LDSAN) -o $@ $(call objs,$(SIM_MAIN_SRCS)) $(SIM_WORLD_LIBS) $(SIM_WORLD_LDLIBS) $(call pc_libs,lcm)
+	$(CXX) $(LDSAN) -o $@ $(call objs,$(SIM_MAIN_SRCS)) $(SIM_WORLD_LIBS) $(LIB_SIG) $(SIM_WORLD_LDLIBS) $(call pc_libs,lcm)
 
 BINS += $(BIN)/sim

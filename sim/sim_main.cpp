@@ -18,6 +18,7 @@
 #include <string>
 
 #include "scene/scene.hpp"
+#include "sig/sig_stop.h"
 #include "sim_can.hpp"
 #include "sim_lcm.hpp"
 #include "sim_node.hpp"
@@ -25,15 +26,6 @@
 #include "sim_world.hpp"
 
 namespace {
-
-volatile sig_atomic_t g_stop = 0;  // set by SIGINT / SIGTERM
-volatile sig_atomic_t g_signal = 0;
-
-void on_signal(int sig)
-{
-    g_signal = sig;
-    g_stop = 1;
-}
 
 const int EXIT_RUNTIME = 1;  // bus or file error while running
 const int EXIT_USAGE = 2;    // bad arguments or scene
@@ -262,19 +254,9 @@ int main(int argc, char **argv)
         return EXIT_USAGE;
     }
 
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = 0;  // no SA_RESTART: a signal interrupts the wait
     // SIGPIPE ignored: a write to an fd: link whose peer has left fails with
     // EPIPE (reported) instead of killing the sim before its report.
-    struct sigaction ign;
-    memset(&ign, 0, sizeof ign);
-    ign.sa_handler = SIG_IGN;
-    sigemptyset(&ign.sa_mask);
-    if (sigaction(SIGINT, &sa, nullptr) != 0 || sigaction(SIGTERM, &sa, nullptr) != 0 ||
-        sigaction(SIGPIPE, &ign, nullptr) != 0) {
+    if (sig_stop_install(SIG_STOP_IGNORE_SIGPIPE) != 0) {
         perror("sim: sigaction");
         return EXIT_RUNTIME;
     }
@@ -338,7 +320,7 @@ int main(int argc, char **argv)
             const long long period_ns = 1000000000LL / UR5E_CAN_HEARTBEAT_RATE_HZ;
             struct timespec next;
             clock_gettime(CLOCK_MONOTONIC, &next);
-            while (!hb_stop.load() && !g_stop) {
+            while (!hb_stop.load() && !sig_stop_received) {
                 struct can_frame f[2];
                 if (node->heartbeat_frames(f) == 0) {
                     for (int k = 0; k < 2; k++) {
@@ -371,15 +353,15 @@ int main(int argc, char **argv)
     if (o.no_can) {
         // Free run: the arm holds home; as fast as the machine allows.
         const long n = std::lround(o.duration_s / w.params().step_s);
-        for (long k = 0; k < n && !g_stop; k++) {
+        for (long k = 0; k < n && !sig_stop_received; k++) {
             w.step();
             if (tele.lcm) lcm.update(w, nullptr, 0, wall_now_s());
         }
-        end_reason = g_stop ? "signal" : "duration";
+        end_reason = sig_stop_received ? "signal" : "duration";
     } else {
         sim::Node &nd = *node;
         struct pollfd pfd = {sock.fd(), POLLIN, 0};
-        while (!g_stop) {
+        while (!sig_stop_received) {
             double now = wall_now_s();
             double wake = nd.next_deadline_s();
             if (!o.lockstep) wake = std::min(wake, realtime_next);
@@ -450,10 +432,10 @@ int main(int argc, char **argv)
             }
             if (w.blowup()) break;   // stop answering: the executive faults on the lost feedback
         }
-        if (end_reason == "end_of_plan" && o.settle_s > 0 && !g_stop) {
+        if (end_reason == "end_of_plan" && o.settle_s > 0 && !sig_stop_received) {
             // The plan is over: let released pieces settle, with the last setpoints held.
             const long n = std::lround(o.settle_s / w.params().step_s);
-            for (long k = 0; k < n && !g_stop && !w.blowup(); k++) {
+            for (long k = 0; k < n && !sig_stop_received && !w.blowup(); k++) {
                 w.step();
                 if (tele.lcm) lcm.update(w, node.get(), tele.mode, wall_now_s());
             }
@@ -467,8 +449,8 @@ int main(int argc, char **argv)
     } else if (!runtime_error.empty()) {
         fprintf(stderr, "sim: %s\n", runtime_error.c_str());
         end_reason = "error: " + runtime_error;
-    } else if (g_stop) {
-        end_reason = std::string("signal ") + (g_signal == SIGTERM ? "SIGTERM" : "SIGINT");
+    } else if (sig_stop_received) {
+        end_reason = std::string("signal ") + (sig_stop_received == SIGTERM ? "SIGTERM" : "SIGINT");
     }
 
     const double wall = wall_now_s() - wall0;

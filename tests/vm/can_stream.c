@@ -47,6 +47,8 @@
 #include <linux/can.h>
 #include <linux/can/raw.h>
 
+#include "sig/sig_stop.h"
+
 #ifndef SO_RXQ_OVFL
 #define SO_RXQ_OVFL 40
 #endif
@@ -64,13 +66,6 @@
 #define FILE_WAIT_POLL_MS   5         /* period of checks for a handshake file */
 #define FILE_WAIT_LIMIT_MS  60000     /* give up waiting for a handshake file */
 
-static volatile sig_atomic_t stop_requested;
-
-static void on_signal(int sig)
-{
-    (void)sig;
-    stop_requested = 1;
-}
 
 static void usage(void)
 {
@@ -184,7 +179,7 @@ static int wait_for_file(const char *path)
             fprintf(stderr, "can_stream: access %s: %s\n", path, strerror(errno));
             return -1;
         }
-        if (stop_requested || waited_ms >= FILE_WAIT_LIMIT_MS) {
+        if (sig_stop_received || waited_ms >= FILE_WAIT_LIMIT_MS) {
             fprintf(stderr, "can_stream: gave up waiting for %s after %d ms\n", path, waited_ms);
             return -1;
         }
@@ -214,7 +209,7 @@ static int do_send(const char *iface, uint32_t count, uint32_t id, const char *b
         return 2;
     }
     t0 = now_s();
-    for (seq = 0; seq < count && !stop_requested; seq++) {
+    for (seq = 0; seq < count && !sig_stop_received; seq++) {
         int retries = 0;
 
         fill_frame(&frame, id, seq);
@@ -240,7 +235,7 @@ static int do_send(const char *iface, uint32_t count, uint32_t id, const char *b
                 return 2;
             }
             if ((errno == ENOBUFS || errno == EAGAIN || errno == EINTR) && retries < SEND_RETRY_LIMIT
-                && !stop_requested) {
+                && !sig_stop_received) {
                 struct pollfd p = { .fd = fd, .events = POLLOUT, .revents = 0 };
 
                 retries++;
@@ -324,7 +319,7 @@ static int do_recv(const char *iface, uint32_t count, uint32_t id, int rcvbuf, u
         return 2;
     }
 
-    while (st.received < count && !stop_requested) {
+    while (st.received < count && !sig_stop_received) {
         struct pollfd p = { .fd = fd, .events = POLLIN, .revents = 0 };
         struct iovec iov = { .iov_base = &frame, .iov_len = sizeof frame };
         struct msghdr msg;
@@ -431,7 +426,6 @@ static int do_recv(const char *iface, uint32_t count, uint32_t id, int rcvbuf, u
 
 int main(int argc, char **argv)
 {
-    struct sigaction sa;
     uint32_t count = 0, id = DEFAULT_ID, idle_ms = DEFAULT_IDLE_MS, rcvbuf_u = DEFAULT_RCVBUF;
     struct recv_files files = { NULL, NULL, NULL };
     const char *burst_done_file = NULL, *last_wait_file = NULL;
@@ -499,9 +493,7 @@ int main(int argc, char **argv)
         i++;
     }
 
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    if (sigemptyset(&sa.sa_mask) != 0 || sigaction(SIGINT, &sa, NULL) != 0 || sigaction(SIGTERM, &sa, NULL) != 0) {
+    if (sig_stop_install(0) != 0) {
         perror("can_stream: sigaction");
         return 2;
     }

@@ -3,7 +3,7 @@ VMTEST_DIR := $(BUILD)/tests/vm
 VMTEST_CAN_STREAM := $(VMTEST_DIR)/can_stream
 VMTEST_LCM_RT     := $(VMTEST_DIR)/lcm_roundtrip
 
-$(VMTEST_CAN_STREAM): $(call objs,tests/vm/can_stream.c)
+$(VMTEST_CAN_STREAM): $(call objs,tests/vm/can_stream.c) $(LIB_SIG)
 	@mkdir -p $(dir $@)
 	$(CC) $^ -o $@ $(LDSAN)
 

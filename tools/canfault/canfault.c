@@ -53,6 +53,7 @@
 
 #include "can/can_link.h"
 #include "io/atomic_file.h"
+#include "sig/sig_stop.h"
 
 #define CANFAULT_MAX_ID_RANGES 32        /* entries of --ids */
 #define CANFAULT_QUEUE_CAP     8192      /* frames queued per direction during a stall */
@@ -111,8 +112,6 @@ typedef struct {
     uint64_t rng;                        /* xorshift64* state */
 } gateway_t;
 
-static volatile sig_atomic_t g_stop = 0;
-static void on_signal(int signo) { g_stop = signo; }
 
 static int64_t now_ns(void)
 {
@@ -507,11 +506,7 @@ int main(int argc, char **argv)
     if (g->rng == 0) g->rng = 1;   /* xorshift must not start at 0 */
     g->triggered = !o.have_trigger;
 
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    if (sigaction(SIGINT, &sa, NULL) != 0 || sigaction(SIGTERM, &sa, NULL) != 0) {
+    if (sig_stop_install(0) != 0) {
         fprintf(stderr, "canfault: sigaction: %s\n", strerror(errno));
         return 1;
     }
@@ -532,7 +527,7 @@ int main(int argc, char **argv)
     fprintf(stderr, "canfault: %s <-> %s, seed %" PRIu64 "\n", o.ifname[0], o.ifname[1], o.seed);
 
     int rc = 0;
-    while (!g_stop) {
+    while (!sig_stop_received) {
         struct pollfd pfd[NUM_DIRS] = {{.fd = g->fd[0], .events = POLLIN, .revents = 0},
                                        {.fd = g->fd[1], .events = POLLIN, .revents = 0}};
         int pr = poll(pfd, NUM_DIRS, next_timeout_ms(g, &o));
