@@ -107,7 +107,7 @@ static void handle_frame(can_io_t *io, const struct can_frame *f)
         break;
     case UR5E_CAN_MSG_HEARTBEAT:
         if (m.u.heartbeat.node_id <= UR5E_CAN_NUM_NODES) {
-            can_io_node_t *n = &io->nodes[m.u.heartbeat.node_id];
+            exec_node_t *n = &io->nodes[m.u.heartbeat.node_id];
             n->last_ns = can_io_now_ns();
             n->state = m.u.heartbeat.state;
             n->rx_rejected = m.u.heartbeat.rx_rejected;

@@ -10,6 +10,7 @@
 
 #include "can/ur5e_can.h"
 #include "exec_core.h"
+#include "supervise.h"
 
 #define CAN_IO_RCVBUF_BYTES (1 << 20)   /* receive buffer: vcan has no flow control */
 #define CAN_IO_MAX_FRAMES_PER_POLL 256  /* frames drained per call at most (bounded work) */
@@ -20,12 +21,6 @@
 #define CAN_IO_FB_POS_C 0x04u
 #define CAN_IO_FB_GRIP  0x08u
 #define CAN_IO_FB_ALL   0x0Fu
-
-typedef struct {
-    int64_t last_ns;     /* CLOCK_MONOTONIC of the last heartbeat [ns], 0 = never */
-    uint8_t state;       /* UR5E_CAN_STATE_* it reported */
-    uint16_t rx_rejected;/* its rejected-frame count */
-} can_io_node_t;
 
 typedef struct {
     int fd;                          /* CAN_RAW socket or fd: link, -1 when closed */
@@ -41,7 +36,7 @@ typedef struct {
     double qd_rad_s[UR5E_DOF];       /* newest velocity frames [rad/s] */
     double effort_nm[UR5E_DOF];      /* newest effort frames [N m] */
 
-    can_io_node_t nodes[UR5E_CAN_NUM_NODES + 1];   /* indexed by node id */
+    exec_node_t nodes[EXEC_NODE_TABLE_SIZE];       /* from the heartbeats, indexed by node id (supervise.h) */
 
     int emcy_pending;                /* an emergency with a nonzero code arrived */
     ur5e_can_emcy_t emcy;            /* the first such emergency */

@@ -5,6 +5,7 @@
 #include <poll.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 
 /* Decode an executive_command_t without allocating: fingerprint, then the
  * fields in the order of msgs/executive_command_t.lcm, the sender string
@@ -127,4 +128,44 @@ int lcm_io_publish_joint_state(lcm_io_t *io, const ur5e_msgs_joint_state_t *m)
         return -1;
     }
     return 0;
+}
+
+int64_t lcm_io_wall_us(void)
+{
+    struct timespec ts;
+    if (clock_gettime(CLOCK_REALTIME, &ts) != 0) return 0;
+    return (int64_t)ts.tv_sec * 1000000LL + ts.tv_nsec / 1000;
+}
+
+int8_t lcm_io_segment_kind(const exec_core_t *c)
+{
+    if (c->seg < 0 || c->seg >= c->plan->num_segments) return UR5E_MSGS_EXECUTIVE_STATUS_T_SEGMENT_NONE;
+    switch (c->plan->segments[c->seg].kind) {
+    case WPF_SEG_JOINT: return UR5E_MSGS_EXECUTIVE_STATUS_T_SEGMENT_JOINT;
+    case WPF_SEG_LINE: return UR5E_MSGS_EXECUTIVE_STATUS_T_SEGMENT_LINE;
+    case WPF_SEG_GRIP: return UR5E_MSGS_EXECUTIVE_STATUS_T_SEGMENT_GRIP;
+    default: return UR5E_MSGS_EXECUTIVE_STATUS_T_SEGMENT_NONE;
+    }
+}
+
+void lcm_io_fill_joint_state(ur5e_msgs_joint_state_t *js, const exec_setpoint_t *sp, const exec_feedback_t *fb,
+                             int64_t tick)
+{
+    js->utime = lcm_io_wall_us();
+    js->source = UR5E_MSGS_JOINT_STATE_T_SOURCE_EXECUTIVE;
+    js->tick = tick;
+    for (int j = 0; j < UR5E_DOF; j++) {
+        js->position_cmd[j] = sp->q_rad[j];
+        js->velocity_cmd[j] = sp->qd_rad_s[j];
+        js->position[j] = fb->q_rad[j];
+        js->velocity[j] = fb->qd_rad_s[j];
+        js->effort[j] = fb->effort_nm[j];
+    }
+    js->gripper_width_cmd = sp->grip_width_m;
+    js->gripper_rotation_cmd = sp->grip_rotation_rad;
+    js->gripper_force_max = sp->grip_force_n;
+    js->gripper_width = fb->grip_width_m;
+    js->gripper_rotation = fb->grip_rotation_rad;
+    js->gripper_force = fb->grip_force_n;
+    js->gripper_status = (int8_t)fb->grip_status;
 }

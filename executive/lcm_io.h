@@ -43,4 +43,12 @@ exec_cmd_t lcm_io_take_command(lcm_io_t *io);
 int lcm_io_publish_status(lcm_io_t *io, const ur5e_msgs_executive_status_t *m);
 int lcm_io_publish_joint_state(lcm_io_t *io, const ur5e_msgs_joint_state_t *m);
 
+/* CLOCK_REALTIME in microseconds (the messages' utime), 0 if unreadable. */
+int64_t lcm_io_wall_us(void);
+/* EXECUTIVE_STATUS segment_kind of the core's segment (SEGMENT_NONE outside the plan). */
+int8_t lcm_io_segment_kind(const exec_core_t *c);
+/* UR5E_JOINT_STATE from a setpoint and the feedback it was computed on. */
+void lcm_io_fill_joint_state(ur5e_msgs_joint_state_t *js, const exec_setpoint_t *sp, const exec_feedback_t *fb,
+                             int64_t tick);
+
 #endif

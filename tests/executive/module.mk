@@ -1,7 +1,8 @@
 # Executive unit tests (no bus): time parameterisation, Jacobian controller,
-# state machine, core ticks (limits, pause/resume, faults, recorder), and zero
+# state machine, core ticks (limits, pause/resume, faults, recorder), the
+# supervision rules (heartbeats, feedback, start-up, EMCY), and zero
 # heap allocations in the loop (malloc interposed in that test program).
-EXEC_TEST_NAMES := test_traj test_jctrl test_fsm test_core test_noheap test_lcm_io test_verify
+EXEC_TEST_NAMES := test_traj test_jctrl test_fsm test_core test_noheap test_lcm_io test_verify test_supervise
 EXEC_TEST_BINS  := $(patsubst %,$(BUILD)/tests/executive/%,$(EXEC_TEST_NAMES))
 
 $(call objs,$(patsubst %,tests/executive/%.c,$(EXEC_TEST_NAMES))): EXTRA_CPPFLAGS := -Iexecutive

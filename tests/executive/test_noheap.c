@@ -4,7 +4,8 @@
  * executive's own tick code (exec_core_tick), its CAN I/O module (can_io
  * send/poll/feedback assembly over a datagram socketpair standing in for the
  * CAN socket: same read/write/recvmsg calls, same 16-byte frames), the codec,
- * the LCM message encoding into its fixed buffer, and the flight recorder.
+ * the supervision rules, the --latency-out histograms, the LCM message
+ * encoding into its fixed buffer, and the flight recorder.
  * Positive controls prove the counter sees direct and libc-internal
  * allocations. Skipped under ASan, which owns malloc. */
 #include <stdio.h>
@@ -17,7 +18,9 @@
 #include "can_io.h"
 #include "exec_core.h"
 #include "lcm_io.h"
+#include "latency.h"
 #include "recorder.h"
+#include "supervise.h"
 #include "test_util.h"
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -64,6 +67,7 @@ static exec_core_t g_core;
 static can_io_t g_io;
 static recorder_t g_rec;
 static uint8_t g_lcm_buf[LCM_IO_BUF_BYTES];
+static latency_t g_lat;
 
 static const double HOME[UR5E_DOF] = {0, -1.5708, 1.5708, -1.5708, -1.5708, 0};
 static const double ABOVE[UR5E_DOF] = {0.3, -1.2, 1.6, -1.97, -1.5708, 0.3};
@@ -106,7 +110,8 @@ static int read_setpoint(int fd, exec_setpoint_t *sp)
 
 int main(void)
 {
-    tap_begin("no heap in the loop: whole plan through exec_core, can_io, codec, LCM encoding, recorder");
+    tap_begin("no heap in the loop: whole plan through exec_core, can_io, codec, supervision, histograms, LCM encoding, "
+              "recorder");
     plan_begin(&g_plan, HOME, 0.16);
     plan_add_joint(&g_plan, 1, (const double(*)[UR5E_DOF])&ABOVE);
     plan_add_grip(&g_plan, 0.08, 0.0);
@@ -154,15 +159,27 @@ int main(void)
     g_allocs = 0;
     g_frees = 0;
 
-    long ticks = 0;
+    supervise_t sup;
+    supervise_init(&sup, 1, 2000, 5000, (int64_t)(dt * 1e9), can_io_now_ns());
+    sup.started = 1;
+    latency_init(&g_lat);
+    long ticks = 0, sup_faults = 0;
     exec_setpoint_t sp, echoed;
     memset(&echoed, 0, sizeof echoed);
     g_counting = 1;
     for (uint16_t counter = 1; ticks < 60000 && g_core.fsm.state != FSM_DONE; counter++, ticks++) {
         if (can_io_poll(&g_io, 0) < 0) break;
         can_io_take_feedback(&g_io, &fb);
+        const int64_t now_ns = can_io_now_ns();
+        for (int node = (int)UR5E_CAN_NODE_ARM; node <= (int)UR5E_CAN_NODE_GRIPPER; node++)
+            g_io.nodes[node] = (exec_node_t){.last_ns = now_ns, .state = UR5E_CAN_STATE_OPERATIONAL};
+        sup_fault_t f;
+        sup_faults += supervise_nodes(&sup, now_ns, g_io.nodes, NULL, &f);
+        sup_faults += supervise_feedback(&sup, fb.fresh, 0, &f);
         g_core.counter = counter;
+        const int kind = latency_tick_kind(&g_core);
         if (exec_core_tick(&g_core, &fb, EXEC_CMD_NONE, &sp) != 0) break;
+        hist_add(&g_lat.compute[kind], can_io_now_ns() - now_ns);
         if (can_io_send_setpoint(&g_io, &sp, counter) != 0 || can_io_send_sync(&g_io, counter) != 0) break;
         /* The "sim": apply what arrived on the bus, answer with feedback. */
         if (read_setpoint(sv[1], &echoed) < 5) break;
@@ -182,6 +199,8 @@ int main(void)
     CHECK(g_core.fsm.state == FSM_DONE, "plan did not finish over the socketpair: %s after %ld ticks (%s)",
           fsm_state_name(g_core.fsm.state), ticks, g_core.fault_text);
     CHECK(ticks > 1000, "only %ld ticks", ticks);
+    CHECK(sup_faults == 0 && g_lat.compute[TICK_KIND_LINE].n > 0, "supervision faults %ld, line ticks timed %lld",
+          sup_faults, (long long)g_lat.compute[TICK_KIND_LINE].n);
     CHECK(g_allocs == 0 && g_frees == 0, "%ld allocations and %ld frees in %ld ticks", g_allocs, g_frees, ticks);
     CHECK(g_io.rx_rejected == 0 && g_io.tx_frames == 5 * ticks, "rx rejected %lld, tx %lld",
           (long long)g_io.rx_rejected, (long long)g_io.tx_frames);
@@ -189,7 +208,8 @@ int main(void)
            (long long)g_io.tx_frames, (long long)g_io.rx_frames);
     tap_end();
 
-    /* The fault path also runs in the loop: raising a fault, the hold ticks, the flight recorder dump. */
+    /* The fault path: raising a fault and the hold ticks run in the loop; the
+     * flight recorder dump runs after it (run.c), and allocates nothing either. */
     tap_begin("no heap on the fault path: fault, hold ticks, flight recorder dump");
     char path[] = "/tmp/exec_noheap_recorder_XXXXXX";
     int tfd = mkstemp(path);
