@@ -1,6 +1,6 @@
 /* Flight recorder: a fixed ring buffer of the last RECORDER_CAPACITY ticks of
- * commands and feedback, dumped to a file on a fault. Storage is inside the
- * struct (no allocation); recorder_push is O(1). */
+ * commands and feedback before a fault, written to a file after the loop.
+ * Storage is inside the struct (no allocation); recorder_push is O(1). */
 #ifndef EXEC_RECORDER_H
 #define EXEC_RECORDER_H
 
@@ -39,7 +39,7 @@ void recorder_push(recorder_t *r, const recorder_entry_t *e);
 const recorder_entry_t *recorder_get(const recorder_t *r, int i);
 /* Write the entries, oldest first, as text (one line each, header first) to
  * path via a temporary file + fsync + rename, with open/write (no stdio, no
- * allocation: it runs in the loop on a fault). Returns 0 or -1 (errno set;
+ * allocation). run.c calls it after the loop. Returns 0 or -1 (errno set;
  * message on stderr). */
 int recorder_dump(const recorder_t *r, const char *path, const char *reason);
 
