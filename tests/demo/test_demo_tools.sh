@@ -54,7 +54,7 @@ if "$py" -c "import lcm" 2>/dev/null; then
   "$py" - "$tmp/lcm.log" <<'PY'
 import os, sys
 sys.path.insert(0, "tools/viz")
-import vizlib  # noqa: F401
+import vizlib
 import lcm
 from ur5e_msgs import executive_status_t
 log = lcm.EventLog(sys.argv[1], "w", overwrite=True)
@@ -64,12 +64,12 @@ for seg, prog in ((2, 0.25), (6, 0.75)):
     m.segment_index, m.segment_count = seg, 10
     m.segment_kind = executive_status_t.SEGMENT_LINE
     m.plan_progress = prog
-    log.write_event(0, "EXEC_STATUS", m.encode())
+    log.write_event(0, vizlib.CHANNELS.EXEC_STATUS, m.encode())
     log.write_event(0, "OTHER", b"\xed\xa1\xda\x01 not an event")
 log.close()
 # cut the last EXEC_STATUS event in half
 data = open(sys.argv[1], "rb").read()
-last = data.rfind(b"EXEC_STATUS")
+last = data.rfind(vizlib.CHANNELS.EXEC_STATUS.encode())
 open(sys.argv[1] + ".cut", "wb").write(data[:last + 30])
 PY
   got=$("$py" tools/viz/replay_progress.py "$tmp/lcm.log" 2>&1)

@@ -166,14 +166,16 @@ if [ "$VIZ_SPY_MODE" = live ]; then
   "$py" - "$url" >"$art/command.out" 2>&1 <<'PYEOF' || fail "sending EXEC_COMMAND failed: $(cat "$art/command.out")"
 import sys, time
 sys.path.insert(0, "build/gen/python")
+sys.path.insert(0, "msgs")
 import lcm
+from lcm_channels import EXEC_COMMAND
 from ur5e_msgs import executive_command_t
 m = executive_command_t()
 m.utime = int(time.time() * 1e6)
 m.command = executive_command_t.CMD_PAUSE
 m.seq = 1
 m.sender = "test_spy"
-lcm.LCM(sys.argv[1]).publish("EXEC_COMMAND", m.encode())
+lcm.LCM(sys.argv[1]).publish(EXEC_COMMAND, m.encode())
 PYEOF
   sleep 1.5   # lcm-spy and lcm-logger receive it
   "$py" tests/viz/check_spy.py --udp-stats "$art/udp.tsv" "$spy_pid" "$logger_pid" || fail "UDP counters"

@@ -128,21 +128,22 @@ def main():
         with open(p, newline="") as fh:
             return list(csv.DictReader(fh))
     js, es, pp = rows("joint_state"), rows("executive_status"), rows("piece_poses")
-    expect_js = counts.get("UR5E_JOINT_STATE", 0) + counts.get("SIM_JOINT_STATE", 0)
+    expect_js = counts.get(V.CHANNELS.UR5E_JOINT_STATE, 0) + counts.get(V.CHANNELS.SIM_JOINT_STATE, 0)
     check(js is not None and len(js) == expect_js, "joint_state.csv: one row per joint_state_t message",
           f"{None if js is None else len(js)} rows, {expect_js} messages")
-    check(es is not None and len(es) == counts.get("EXEC_STATUS", 0), "executive_status.csv: one row per message",
-          f"{None if es is None else len(es)} vs {counts.get('EXEC_STATUS')}")
-    check(pp is not None and len(pp) == counts.get("SIM_PIECE_POSES", 0), "piece_poses.csv: one row per message",
-          f"{None if pp is None else len(pp)} vs {counts.get('SIM_PIECE_POSES')}")
+    check(es is not None and len(es) == counts.get(V.CHANNELS.EXEC_STATUS, 0), "executive_status.csv: one row per message",
+          f"{None if es is None else len(es)} vs {counts.get(V.CHANNELS.EXEC_STATUS)}")
+    check(pp is not None and len(pp) == counts.get(V.CHANNELS.SIM_PIECE_POSES, 0), "piece_poses.csv: one row per message",
+          f"{None if pp is None else len(pp)} vs {counts.get(V.CHANNELS.SIM_PIECE_POSES)}")
     if js:
-        last_sim = [r for r in js if r["channel"] == "SIM_JOINT_STATE"][-1]
+        last_sim = [r for r in js if r["channel"] == V.CHANNELS.SIM_JOINT_STATE][-1]
         got = [float(last_sim[f"position_{j}"]) for j in V_J]
-        check(got == summary["last"]["SIM_JOINT_STATE"]["position"], "joint_state.csv: last SIM_JOINT_STATE positions exact",
-              f"{got} vs {summary['last']['SIM_JOINT_STATE']['position']}")
+        check(got == summary["last"][V.CHANNELS.SIM_JOINT_STATE]["position"],
+              "joint_state.csv: last SIM_JOINT_STATE positions exact",
+              f"{got} vs {summary['last'][V.CHANNELS.SIM_JOINT_STATE]['position']}")
     if pp:
         last = pp[-1]
-        want = summary["last"]["SIM_PIECE_POSES"]["positions"]
+        want = summary["last"][V.CHANNELS.SIM_PIECE_POSES]["positions"]
         got = {p: [float(last[f"{p}_{c}"]) for c in "xyz"] for p in want}
         check(got == want, "piece_poses.csv: last piece positions exact", f"{got} vs {want}")
         check(all(last[f"{p}_x"] == "" for p in "TZABP"), "piece_poses.csv: absent pieces are empty")
