@@ -417,8 +417,7 @@ static void report(run_ctx_t *c)
     const run_options_t *opt = c->opt;
     const char *rec_suffix = "";
     if (c->recorder_frozen) {
-        const char *reason = c->fault_text;
-        if (recorder_dump(&c->recorder, opt->recorder_path, reason) == 0) rec_suffix = "; flight recorder: ";
+        if (recorder_dump(&c->recorder, opt->recorder_path, c->core.fault_text) == 0) rec_suffix = "; flight recorder: ";
         snprintf(c->fault_text, sizeof c->fault_text, "%s%s%s", c->core.fault_text, rec_suffix,
                  rec_suffix[0] ? opt->recorder_path : "");
     }
