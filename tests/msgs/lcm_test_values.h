@@ -5,6 +5,7 @@
 #include "lcmtypes/ur5e_msgs_executive_command_t.h"
 #include "lcmtypes/ur5e_msgs_executive_status_t.h"
 #include "lcmtypes/ur5e_msgs_joint_state_t.h"
+#include "lcmtypes/ur5e_msgs_piece_observations_t.h"
 #include "lcmtypes/ur5e_msgs_piece_poses_t.h"
 #include "lcmtypes/ur5e_msgs_sim_status_t.h"
 #include <string.h>
@@ -91,6 +92,33 @@ static inline void fill_piece_poses(ur5e_msgs_piece_poses_t *m)
         m->orientation[i][3] = (i % 2 ? -1 : 1) * 0.7071067811865476;
         m->held[i] = (int8_t)(i == 2);
         m->at_rest[i] = (int8_t)(i != 2);
+    }
+}
+
+static inline void fill_piece_observations(ur5e_msgs_piece_observations_t *m)
+{
+    static char *names[16];
+    static char letters[16][2];
+    memset(m, 0, sizeof *m);
+    m->utime = 1765740000623456LL;
+    m->source = (char *)"camera-1";
+    m->count = 3;
+    for (int i = 0; i < 16; i++) {
+        letters[i][0] = i < 3 ? "BTP"[i] : 0;
+        letters[i][1] = 0;
+        names[i] = letters[i];
+        m->name[i] = names[i];
+        if (i >= 3)
+            continue;
+        m->position[i][0] = 0.4 + 0.01 * i;
+        m->position[i][1] = 0.1 - 0.02 * i;
+        m->position[i][2] = 0.015 + 0.03 * i;
+        m->orientation[i][0] = 0.5;
+        m->orientation[i][1] = 0.5;
+        m->orientation[i][2] = -0.5;
+        m->orientation[i][3] = (i % 2 ? -1 : 1) * 0.5;
+        m->position_sigma[i][0] = 0.0005 * (i + 1);
+        m->rotation_sigma[i][2] = 0.01 * (i + 1);
     }
 }
 

@@ -114,6 +114,14 @@ static void eq_pieces(const ur5e_msgs_piece_poses_t *a, const ur5e_msgs_piece_po
     EQ_ARR(a, b, position); EQ_ARR(a, b, orientation); EQ_ARR(a, b, held); EQ_ARR(a, b, at_rest);
 }
 
+static void eq_obs(const ur5e_msgs_piece_observations_t *a, const ur5e_msgs_piece_observations_t *b)
+{
+    EQ(a, b, utime); EQ_STR(a, b, source); EQ(a, b, count);
+    for (int i = 0; i < 16; i++)
+        EQ_STR(a, b, name[i]);
+    EQ_ARR(a, b, position); EQ_ARR(a, b, orientation); EQ_ARR(a, b, position_sigma); EQ_ARR(a, b, rotation_sigma);
+}
+
 static void eq_sim(const ur5e_msgs_sim_status_t *a, const ur5e_msgs_sim_status_t *b)
 {
     EQ(a, b, utime); EQ(a, b, sim_time); EQ(a, b, step_count); EQ(a, b, timing_mode);
@@ -141,6 +149,10 @@ int main(int argc, char **argv)
 
     tap_begin("lcm C: piece_poses_t round trip");
     { ur5e_msgs_piece_poses_t m; fill_piece_poses(&m); ROUNDTRIP(ur5e_msgs_piece_poses_t, "piece_poses_t", m, eq_pieces); }
+    tap_end();
+
+    tap_begin("lcm C: piece_observations_t round trip");
+    { ur5e_msgs_piece_observations_t m; fill_piece_observations(&m); ROUNDTRIP(ur5e_msgs_piece_observations_t, "piece_observations_t", m, eq_obs); }
     tap_end();
 
     tap_begin("lcm C: sim_status_t round trip");

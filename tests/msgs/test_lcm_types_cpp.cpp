@@ -4,6 +4,7 @@
 #include "ur5e_msgs/executive_command_t.hpp"
 #include "ur5e_msgs/executive_status_t.hpp"
 #include "ur5e_msgs/joint_state_t.hpp"
+#include "ur5e_msgs/piece_observations_t.hpp"
 #include "ur5e_msgs/piece_poses_t.hpp"
 #include "ur5e_msgs/sim_status_t.hpp"
 #include "lcm_test_values.h"
@@ -75,6 +76,19 @@ int main()
             CHECK(p.count == 5 && p.name[4] == "A" && p.name[6].empty(), "names");
             CHECK(p.position[3][2] == c.position[3][2] && p.orientation[1][3] == c.orientation[1][3], "poses");
             CHECK(p.held[2] == 1 && p.at_rest[2] == 0, "flags");
+        }
+    }
+    tap_end();
+
+    tap_begin("lcm C++: piece_observations_t decodes C bytes, same values, same bytes");
+    {
+        ur5e_msgs_piece_observations_t c; fill_piece_observations(&c);
+        ur5e_msgs::piece_observations_t p{};
+        if (cross("piece_observations_t", c, ur5e_msgs_piece_observations_t_encode,
+                  ur5e_msgs_piece_observations_t_encoded_size, p)) {
+            CHECK(p.count == 3 && p.source == "camera-1" && p.name[2] == "P" && p.name[5].empty(), "names");
+            CHECK(p.position[2][2] == c.position[2][2] && p.orientation[1][3] == c.orientation[1][3] &&
+                      p.rotation_sigma[2][2] == c.rotation_sigma[2][2], "poses and sigmas");
         }
     }
     tap_end();
