@@ -151,7 +151,7 @@ def exec_replay(cfg, plan, rate, tag, shim, beside=None, peer=None):
         if os.path.exists(f):
             os.unlink(f)
     cmd = [sys.executable, rl, cfg.exec_scene, plan, "--realtime", "--rate", str(rate), "--lcm-netns",
-           "--out", rout, "--exec-arg=--realtime-priority", "--exec-arg=try", "--exec-arg=--latency-out",
+           "--out", rout, "--no-verify", "--exec-arg=--realtime-priority", "--exec-arg=try", "--exec-arg=--latency-out",
            "--exec-arg=" + lat]
     if cfg.exec_cpu is not None:
         cmd += ["--exec-cpu", str(cfg.exec_cpu), "--sim-cpu", str(cfg.sim_cpu)]

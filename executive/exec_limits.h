@@ -72,4 +72,11 @@
 
 #define EXEC_STATUS_PERIOD_S     0.01     /* EXEC_STATUS at least this often [s] */
 
+/* End-of-run check against PIECE_OBSERVATIONS (endcheck.c). */
+#define EXEC_VERIFY_POS_M        2e-3     /* a piece farther than this from its goal fails the run [m] */
+#define EXEC_VERIFY_ROT_RAD      (2.0 * 3.14159265358979323846 / 180.0)  /* ... or turned more than this [rad] */
+#define EXEC_VERIFY_SETTLE_S     0.3      /* an observation this long after the end is taken at once [s] */
+#define EXEC_VERIFY_QUIET_S      0.5      /* else the last one, once the channel was quiet this long [s] */
+#define EXEC_VERIFY_WAIT_S       3.0      /* at most this long after the end [s] */
+
 #endif

@@ -1,6 +1,8 @@
 /* LCM I/O of the executive (see lcm_io.h). */
 #include "lcm_io.h"
 
+#include "obs_decode.h"
+
 #include <errno.h>
 #include <poll.h>
 #include <stdio.h>
@@ -53,6 +55,49 @@ static void on_command(const lcm_recv_buf_t *rbuf, const char *channel, void *us
     /* An e-stop is never overwritten by a later, weaker command in the same tick. */
     if (io->pending != EXEC_CMD_ESTOP) io->pending = (exec_cmd_t)command;
     memcpy(io->pending_sender, sender, sizeof io->pending_sender);
+}
+
+/* Decoded without allocating (the end-of-run check runs after the loop, but
+ * the decoder is the loop's kind of code, and a later in-loop use costs nothing). */
+static void on_observation(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    (void)channel;
+    lcm_io_t *io = user;
+    verify_observation_t o;
+    if (obs_decode(rbuf->data, (int)rbuf->data_size, &o) != 0) {
+        io->obs_rejected++;
+        return;
+    }
+    if (o.utime < io->obs_after_us) return;
+    io->obs = o;
+    io->obs_taken++;
+}
+
+int lcm_io_arm_observations(lcm_io_t *io, int64_t after_us)
+{
+    io->obs_after_us = after_us;
+    if (io->lcm == NULL || io->obs_armed) return 0;
+    /* Subscribed only now: liblcm allocates on a channel's first message,
+     * which must not happen in the loop (the heap-free loop, bench section 2). */
+    if (lcm_subscribe(io->lcm, LCM_CHANNEL_PIECE_OBSERVATIONS, on_observation, io) == NULL) {
+        fprintf(stderr, "executive: lcm_subscribe %s failed\n", LCM_CHANNEL_PIECE_OBSERVATIONS);
+        return -1;
+    }
+    io->obs_armed = 1;
+    return 0;
+}
+
+int lcm_io_wait(lcm_io_t *io, int timeout_ms)
+{
+    if (io->lcm == NULL) return 0;
+    struct pollfd pfd = {.fd = io->fd, .events = POLLIN, .revents = 0};
+    int pr = poll(&pfd, 1, timeout_ms);
+    if (pr < 0) {
+        if (errno == EINTR) return 0;
+        fprintf(stderr, "executive: poll LCM: %s\n", strerror(errno));
+        return -1;
+    }
+    return pr == 0 ? 0 : lcm_io_poll(io);
 }
 
 int lcm_io_open(lcm_io_t *io, const char *url)

@@ -13,6 +13,7 @@
 #include "lcmtypes/ur5e_msgs_executive_status_t.h"
 #include "lcmtypes/ur5e_msgs_joint_state_t.h"
 #include "lcm_channels.h"
+#include "verify.h"
 
 #define LCM_IO_CHANNEL_STATUS      LCM_CHANNEL_EXEC_STATUS
 #define LCM_IO_CHANNEL_COMMAND     LCM_CHANNEL_EXEC_COMMAND
@@ -30,6 +31,11 @@ typedef struct {
     int64_t commands_received;       /* [count] */
     int64_t commands_rejected;       /* undecodable [count] */
     int64_t publish_errors;          /* [count] */
+    int obs_armed;                   /* 1: subscribed to PIECE_OBSERVATIONS (after the plan's end) */
+    int64_t obs_after_us;            /* only observations at or after this utime [us] */
+    verify_observation_t obs;        /* the latest one taken */
+    int64_t obs_taken;               /* [count] */
+    int64_t obs_rejected;            /* undecodable [count] */
     uint8_t buf[LCM_IO_BUF_BYTES];   /* encoding buffer */
 } lcm_io_t;
 
@@ -38,6 +44,11 @@ int lcm_io_open(lcm_io_t *io, const char *url);
 void lcm_io_close(lcm_io_t *io);
 /* Handle queued messages without blocking. Returns 0 or -1. */
 int lcm_io_poll(lcm_io_t *io);
+/* Waits up to timeout_ms for LCM traffic and handles it. Returns 0 or -1. */
+int lcm_io_wait(lcm_io_t *io, int timeout_ms);
+/* Subscribes to PIECE_OBSERVATIONS (after the loop: it allocates) and takes
+ * those stamped at or after after_us. 0 or -1 (reported). */
+int lcm_io_arm_observations(lcm_io_t *io, int64_t after_us);
 /* The pending command (EXEC_CMD_NONE when none); clears it. */
 exec_cmd_t lcm_io_take_command(lcm_io_t *io);
 int lcm_io_publish_status(lcm_io_t *io, const ur5e_msgs_executive_status_t *m);

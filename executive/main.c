@@ -7,7 +7,9 @@
  *             [--speed-scale F]   0 < F <= 1, default 1: joint segments with velocity limits x F and
  *                                 acceleration limits x F^2, lines at speed x F (exec_core_init_scaled)
  *             [--latency-out FILE] loop timing histograms as JSON at exit (run.h)
- * Exit status: 0 done, 1 fault or set-up failure, 2 bad plan or usage, 3 e-stop. */
+ *             [--verify off|auto|require]  the end-of-run check on PIECE_OBSERVATIONS (endcheck.h)
+ * Exit status: 0 done, 1 fault or set-up failure, 2 bad plan or usage, 3 e-stop,
+ * 4 done but a piece is off its goal (or, with --verify require, not observed). */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -26,14 +28,18 @@ static void usage(FILE *f)
             "       executive --can IFACE PLAN [--rate HZ] [--lockstep] [--realtime-priority enforce|try|off]\n"
             "                 [--lcm URL | --no-lcm] [--feedback-timeout-ms MS] [--recorder PATH]\n"
             "                 [--telemetry-every N] [--heartbeat-timeout-ms MS] [--speed-scale F]\n"
-            "                 [--latency-out FILE]\n"
+            "                 [--latency-out FILE] [--verify off|auto|require]\n"
             "  --speed-scale F  0 < F <= 1 (default 1), like a teach pendant's speed slider: joint\n"
             "                   segments planned with velocity limits x F and acceleration limits x F^2,\n"
             "                   line segments at speed x F (same paths, 1/F times as long); grips\n"
             "                   unchanged; the limit layer still checks the full limits\n"
             "  --latency-out FILE  at exit (also after a fault) write the loop's timing as JSON: wake-up\n"
             "                   latency histogram (1 us bins to 20 ms; lockstep: the feedback wait\n"
-            "                   instead), missed deadlines, compute time per segment kind (run.h)\n");
+            "                   instead), missed deadlines, compute time per segment kind (run.h)\n"
+            "  --verify MODE    after DONE, check every piece against its goal (2 mm / 2 deg) on the\n"
+            "                   PIECE_OBSERVATIONS channel (a camera, or the sim): auto (default) checks\n"
+            "                   when an observation comes, require also fails without one, off skips it;\n"
+            "                   a piece off its goal ends the run with exit 4, naming it\n");
 }
 
 static int parse_double(const char *opt, const char *s, double lo, double hi, double *out)
@@ -72,7 +78,8 @@ int main(int argc, char **argv)
                          .telemetry_every = 0,        /* 0: per mode, see below */
                          .heartbeat_timeout_ms = 0,   /* 0: per mode, see below */
                          .speed_scale = 1.0,
-                         .latency_out_path = NULL};
+                         .latency_out_path = NULL,
+                         .verify = RUN_VERIFY_AUTO};
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int has_val = i + 1 < argc;
@@ -111,6 +118,15 @@ int main(int argc, char **argv)
                 return EXEC_EXIT_BAD_INPUT;
             }
             opt.speed_scale = v;
+        } else if (strcmp(a, "--verify") == 0 && has_val) {
+            const char *m = argv[++i];
+            if (strcmp(m, "off") == 0) opt.verify = RUN_VERIFY_OFF;
+            else if (strcmp(m, "auto") == 0) opt.verify = RUN_VERIFY_AUTO;
+            else if (strcmp(m, "require") == 0) opt.verify = RUN_VERIFY_REQUIRE;
+            else {
+                fprintf(stderr, "executive: --verify: expected off, auto or require, got '%s'\n", m);
+                return EXEC_EXIT_BAD_INPUT;
+            }
         } else if (strcmp(a, "--latency-out") == 0 && has_val) {
             opt.latency_out_path = argv[++i];
         } else if (strcmp(a, "--telemetry-every") == 0 && has_val) {

@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "can_io.h"
+#include "endcheck.h"
 #include "exec_core.h"
 #include "exec_limits.h"
 #include "latency.h"
@@ -78,6 +79,7 @@ typedef struct {
     ur5e_msgs_executive_status_t status;
     ur5e_msgs_joint_state_t jstate;
     char plan_name[64], fault_text[320];
+    int64_t done_us;                 /* wall time of DONE [us since the epoch] */
     run_note_t notes[RUN_NOTES_MAX];
     int num_notes, notes_dropped;    /* kept / not kept (the list was full) [count] */
 } run_ctx_t;
@@ -372,6 +374,7 @@ static int loop_done(run_ctx_t *c)
     if (!fsm_is_terminal(k->fsm.state)) return 0;
     if (k->fsm.state == FSM_DONE) {
         note(c, stdout, "executive: DONE after %ld ticks (%.3f s of plan time)", k->tick, (double)k->tick * c->dt);
+        c->done_us = lcm_io_wall_us();   /* for the end-of-run check after the loop */
         return 1;
     }
     if (!c->sup.started) {
@@ -446,6 +449,29 @@ static void report(run_ctx_t *c)
            (long long)c->can.rx_stale, (long long)c->can.rx_overflow, (long long)c->can.tx_frames,
            (long long)c->lcm.publish_errors);
     fflush(stdout);
+}
+
+/* After a DONE: the structure against the camera's (or the sim's) view of
+ * it. Returns the run's exit status (EXEC_EXIT_DONE or _NOT_AS_PLANNED). */
+static int end_of_run_check(run_ctx_t *c)
+{
+    if (c->core.fsm.state != FSM_DONE || c->opt->verify == RUN_VERIFY_OFF) return EXEC_EXIT_DONE;
+    if (c->opt->no_lcm) {
+        if (c->opt->verify == RUN_VERIFY_AUTO) return EXEC_EXIT_DONE;
+        printf("executive: --verify require needs LCM (not --no-lcm): assembly not verified\n");
+        return EXEC_EXIT_NOT_AS_PLANNED;
+    }
+    char text[sizeof c->fault_text];   /* the EXEC_STATUS fault text's size: the line fits both */
+    const endcheck_result_t r = endcheck_run(&c->lcm, &c->plan, c->done_us, text, sizeof text);
+    const int fail = r == ENDCHECK_FAILED || (r == ENDCHECK_UNOBSERVED && c->opt->verify == RUN_VERIFY_REQUIRE);
+    fprintf(fail ? stderr : stdout, "executive: %s%s\n", fail ? "FAILED: " : "", text);
+    fflush(fail ? stderr : stdout);
+    if (fail) {   /* the final EXEC_STATUS says it too: DONE, with the reason as its fault text */
+        snprintf(c->fault_text, sizeof c->fault_text, "%s", text);
+        fill_status(c);
+        (void)lcm_io_publish_status(&c->lcm, &c->status);
+    }
+    return fail ? EXEC_EXIT_NOT_AS_PLANNED : EXEC_EXIT_DONE;
 }
 
 /* Plan parse + validation (what --check runs). Returns EXEC_EXIT_DONE or
@@ -540,6 +566,7 @@ int run_executive(const run_options_t *opt)
     loop_state_init(c);
     run_loop(c);
     report(c);
+    const int verdict = end_of_run_check(c);
     ran = 1;
 out:
     lcm_io_close(&c->lcm);
@@ -564,7 +591,9 @@ out:
                                      .feedback_missing_ticks = c->sup.feedback_missing_ticks};
     const int lat_rc = latency_out_write(&c->lat_out, &c->lat, &info);
     switch (c->core.fsm.state) {
-    case FSM_DONE: return c->core.fault_code == EXEC_FAULT_NONE && lat_rc == 0 ? EXEC_EXIT_DONE : EXEC_EXIT_FAULT;
+    case FSM_DONE:
+        if (c->core.fault_code != EXEC_FAULT_NONE || lat_rc != 0) return EXEC_EXIT_FAULT;
+        return verdict;
     case FSM_ESTOP: return EXEC_EXIT_ESTOP;
     default: return EXEC_EXIT_FAULT;
     }

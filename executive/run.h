@@ -19,7 +19,12 @@ typedef struct {
     int heartbeat_timeout_ms;      /* --heartbeat-timeout-ms: a node is lost after this [ms] */
     double speed_scale;            /* --speed-scale F, 0 < F <= 1 (exec_core_init_scaled) [1] */
     const char *latency_out_path;  /* --latency-out FILE: loop timing histograms as JSON at exit (NULL: none) */
+    int verify;                    /* --verify: RUN_VERIFY_* (the end-of-run check, endcheck.h) */
 } run_options_t;
+
+#define RUN_VERIFY_OFF     0   /* no check */
+#define RUN_VERIFY_AUTO    1   /* check when an observation comes; none: DONE, said so */
+#define RUN_VERIFY_REQUIRE 2   /* none is a failure too (the harnesses, whose sim publishes) */
 
 /* --latency-out FILE: written at exit (also after a FAULT or ESTOP; not when
  * set-up failed before the loop), as FILE.tmp then renamed. A JSON object:
@@ -52,6 +57,7 @@ typedef struct {
 #define EXEC_EXIT_FAULT     1   /* a fault stopped the plan, or set-up failed */
 #define EXEC_EXIT_BAD_INPUT 2   /* bad plan or usage */
 #define EXEC_EXIT_ESTOP     3   /* e-stop */
+#define EXEC_EXIT_NOT_AS_PLANNED 4   /* the plan ran, but the end-of-run check found a piece off its goal */
 
 /* --check: load and validate the whole plan (as before a run), print a
  * one-line summary. Returns EXEC_EXIT_DONE or EXEC_EXIT_BAD_INPUT. */

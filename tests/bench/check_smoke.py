@@ -184,7 +184,7 @@ def latency_out_lockstep(build, scratch):
     env = dict(os.environ, BUILD=build)
     res = subprocess.run([sys.executable, os.path.join(REPO, "tools", "dev", "replay_local.py"),
                           os.path.join(REPO, "scenes", "formation1.yaml"),
-                          os.path.join(REPO, "tests", "wpf", "good", "one_piece.wpf"), "--out", rout,
+                          os.path.join(REPO, "tests", "wpf", "good", "one_piece.wpf"), "--out", rout, "--no-verify",
                           "--exec-arg=--latency-out", "--exec-arg=" + lat], env=env, capture_output=True, text=True,
                          timeout=300)
     if not check(res.returncode == 0 and os.path.exists(lat), "lockstep replay with --latency-out: DONE, file written",

@@ -20,4 +20,7 @@ TEST_DEPS += $(EXEC_TEST_BINS)
 # SCHED_FIFO RT_FIFO_PRIORITY, liblcm's receive thread below it (rt.h), all
 # SCHED_OTHER with --realtime-priority off (LCM in a private netns).
 TESTS     += tests/executive/test_rt_threads.py
+# The end-of-run check in native replays (PIECE_OBSERVATIONS from the real sim, a knocked piece).
+TESTS     += tests/executive/test_endcheck.sh
+TEST_DEPS += $(BIN)/sim $(HIL_PLANGEN) $(BUILD)/bench/servo_peer
 TEST_DEPS += $(BIN)/executive

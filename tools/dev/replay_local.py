@@ -54,9 +54,15 @@ bench section 2 can time the executive's loop without the sim's physics on
 the machine. No report.json then; --sim-arg goes to PROG.
 
 Writes OUT/report.json, OUT/sim.log, OUT/executive.log, OUT/status. Exit
-status: the executive's if nonzero, else the sim's.
+status: the executive's if nonzero, else the sim's, else 4 when the sim's
+report has a piece more than 2 mm / 2 deg off its goal or a blow-up (the
+executive's own end-of-run check needs LCM: --lcm-log, --lcm-netns; this is
+the same judgement for a replay without it), saying which; else 0.
+--no-verify leaves both checks out, for timing runs of a plan on a scene it
+was not made for (make bench).
 """
 import argparse
+import json
 import os
 import shlex
 import signal
@@ -93,6 +99,24 @@ def check_lcm_url(url):
     return None
 
 
+VERIFY_POS_M, VERIFY_DEG = 2e-3, 2.0   # the executive's EXEC_VERIFY_POS_M / _ROT_RAD
+
+
+def report_verdict(path):
+    """None when the sim's report shows the plan's structure built, else why not."""
+    try:
+        r = json.load(open(path))
+    except (OSError, ValueError) as e:
+        return "no readable sim report %s (%s)" % (path, e)
+    if r.get("blowup"):
+        return "the simulation blew up: %s" % r["blowup"].get("what")
+    off = ["piece %s %.1f mm / %.1f deg off its goal" % (p["piece"], p["position_error_m"] * 1e3,
+                                                        p["orientation_error_deg"])
+           for p in r.get("pieces", [])
+           if not (p["position_error_m"] <= VERIFY_POS_M and p["orientation_error_deg"] <= VERIFY_DEG)]
+    return "; ".join(off) + " (bound 2 mm / 2 deg)" if off else None
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("scene")
@@ -121,6 +145,9 @@ def main():
     ap.add_argument("--peer", default=None, metavar="PROG",
                     help="run PROG (e.g. build/bench/servo_peer) in the sim's place: PROG --can fd:N PLAN --rate HZ")
     ap.add_argument("--no-html", action="store_true", help="with --lcm-log: no OUT/replay.html")
+    ap.add_argument("--no-verify", action="store_true",
+                    help="timing runs whose plan is not the scene's: no end-of-run check (executive --verify off, "
+                         "no report verdict)")
     ap.add_argument("--in-netns", action="store_true", help=argparse.SUPPRESS)
     a = ap.parse_args()
     exec_env = dict(os.environ)
@@ -200,7 +227,7 @@ def main():
                 "--rate", str(a.rate), "--realtime-priority", "try" if a.realtime else "off",
                 "--recorder", os.path.join(out, "flight-recorder.txt")]
     exec_cmd += ["--lcm", lcm_url] if publish else ["--no-lcm"]
-    exec_cmd += a.exec_arg
+    exec_cmd += (["--verify", "off"] if a.no_verify else []) + a.exec_arg
     t0 = time.monotonic()
     def pin(cpu, fifo=None):
         """What the child does before exec: CPU affinity and SCHED_FIFO (None: nothing)."""
@@ -240,7 +267,14 @@ def main():
     with open(os.path.join(out, "status"), "w") as f:
         f.write("executive=%d\nsim=%d\nwall_s=%.1f\n" % (exec_rc, sim_rc, wall))
     print("replay_local: executive %d, sim %d, %.1f s wall; %s" % (exec_rc, sim_rc, wall, out))
-    return exec_rc if exec_rc != 0 else sim_rc
+    if exec_rc != 0 or sim_rc != 0:
+        return exec_rc if exec_rc != 0 else sim_rc
+    if not a.peer and not a.no_verify:   # servo_peer writes no report
+        why = report_verdict(os.path.join(out, "report.json"))
+        if why:
+            print("replay_local: FAILED: the executive ended DONE, but the sim's report says: " + why, file=sys.stderr)
+            return 4
+    return 0
 
 
 if __name__ == "__main__":

@@ -39,7 +39,7 @@
 #
 # Commands run (lockstep):
 #   build/bin/sim --can $VCAN_IFACE --scene SCENE --report OUT/report.json --lockstep
-#   build/bin/executive --can $VCAN_IFACE PLAN --lockstep --realtime-priority off
+#   build/bin/executive --can $VCAN_IFACE PLAN --lockstep --realtime-priority off --verify require|auto
 # realtime drops --lockstep and uses --realtime-priority try.
 # Exit status: the executive's if it failed, else the sim's, else 0.
 set -uo pipefail
@@ -116,7 +116,10 @@ if [ -n "${HIL_SIM_CMD:-}" ]; then sim_cmd=($HIL_SIM_CMD); else
   [ "${HIL_LCM_LOG:-1}" = 1 ] && sim_cmd+=(--lcm "${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0}"); fi
 # shellcheck disable=SC2206
 if [ -n "${HIL_EXEC_CMD:-}" ]; then exec_cmd=($HIL_EXEC_CMD); else
-  exec_cmd=("$bin/executive" --can "$iface" "$PLAN" "${lock[@]}" "${rate[@]}" --realtime-priority "$prio" ${HIL_EXEC_ARGS:-}); fi
+  # The sim publishes its truth on PIECE_OBSERVATIONS when it has LCM: then
+  # the executive's end-of-run check must see it (exit 4 names a piece off its goal).
+  verify=auto; [ "${HIL_LCM_LOG:-1}" = 1 ] && [ -z "${HIL_SIM_CMD:-}" ] && verify=require
+  exec_cmd=("$bin/executive" --can "$iface" "$PLAN" "${lock[@]}" "${rate[@]}" --realtime-priority "$prio" --verify "$verify" ${HIL_EXEC_ARGS:-}); fi
 
 echo "hil: mode=$mode iface=$iface ($VM_RUN_MODE) out=$out"
 echo "hil: sim: ${sim_cmd[*]}"
