@@ -3,6 +3,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "rt.h"
@@ -122,24 +123,19 @@ int latency_out_open(latency_out_t *lo, const char *path)
     memset(lo, 0, sizeof *lo);
     lo->path = path;
     if (!path) return 0;
-    if (snprintf(lo->tmp, sizeof lo->tmp, "%s.tmp", path) >= (int)sizeof lo->tmp) {
-        fprintf(stderr, "executive: --latency-out %s: path too long (at most %zu bytes)\n", path, sizeof lo->tmp - 5);
+    if (atomic_file_begin(&lo->af, path, 0) != 0) {
+        fprintf(stderr, "executive: --latency-out: %s\n", lo->af.msg);
         return -1;
     }
-    lo->f = fopen(lo->tmp, "w");
-    if (!lo->f) {
-        fprintf(stderr, "executive: --latency-out: cannot create %s: %s\n", lo->tmp, strerror(errno));
-        return -1;
-    }
+    lo->open = 1;
     return 0;
 }
 
 void latency_out_discard(latency_out_t *lo)
 {
-    if (!lo->f) return;
-    fclose(lo->f);
-    lo->f = NULL;
-    remove(lo->tmp);
+    if (!lo->open) return;
+    atomic_file_abort(&lo->af);
+    lo->open = 0;
 }
 
 /* s as a JSON string (quotes, backslashes and control characters escaped). */
@@ -157,9 +153,17 @@ static void json_string(FILE *f, const char *s)
 
 int latency_out_write(latency_out_t *lo, const latency_t *l, const latency_run_info_t *info)
 {
-    if (!lo->f) return 0;
-    FILE *f = lo->f;
-    lo->f = NULL;
+    if (!lo->open) return 0;
+    lo->open = 0;
+    /* Built in memory (after the loop: allocating is fine), then one atomic write. */
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f) {
+        fprintf(stderr, "executive: --latency-out %s: open_memstream: %s\n", lo->path, strerror(errno));
+        atomic_file_abort(&lo->af);
+        return -1;
+    }
     fprintf(f, "{\n \"program\": \"executive\",\n \"plan\": ");
     json_string(f, info->plan_path);
     fprintf(f, ",\n \"scene\": ");
@@ -211,15 +215,15 @@ int latency_out_write(latency_out_t *lo, const latency_t *l, const latency_run_i
     int bad = ferror(f) != 0;
     if (fclose(f) != 0) bad = 1;
     if (bad) {
-        fprintf(stderr, "executive: --latency-out: writing %s failed: %s\n", lo->tmp, strerror(errno));
-        remove(lo->tmp);
+        fprintf(stderr, "executive: --latency-out %s: formatting failed: %s\n", lo->path, strerror(errno));
+        free(buf);
+        atomic_file_abort(&lo->af);
         return -1;
     }
-    if (rename(lo->tmp, lo->path) != 0) {
-        fprintf(stderr, "executive: --latency-out: rename %s -> %s: %s\n", lo->tmp, lo->path, strerror(errno));
-        remove(lo->tmp);
-        return -1;
-    }
-    return 0;
+    const int rc = atomic_file_write(&lo->af, buf, len) == 0 && atomic_file_commit(&lo->af) == 0 ? 0 : -1;
+    if (rc != 0) fprintf(stderr, "executive: --latency-out: %s\n", lo->af.msg);
+    free(buf);
+    atomic_file_abort(&lo->af);   /* no-op after a commit */
+    return rc;
 }
 

@@ -7,6 +7,7 @@
 #include <stdio.h>
 
 #include "exec_core.h"
+#include "io/atomic_file.h"
 
 #define LAT_HIST_BIN_NS 1000LL          /* latency bin width [ns] */
 #define LAT_HIST_BINS 20000             /* bins of LAT_HIST_BIN_NS: [0, 20 ms), later samples are overflow [count] */
@@ -57,12 +58,13 @@ int64_t hist_pct_ns(const hist_t *h, double q);
 /* The kind of segment the core is in (TICK_KIND_*). */
 int latency_tick_kind(const exec_core_t *c);
 
-/* The --latency-out file: opened (as PATH.tmp) before anything moves, so that
- * a bad path is refused at start-up; written and renamed over PATH at exit. */
+/* The --latency-out file: its temporary file (common/io) made before
+ * anything moves, so that a bad path is refused at start-up; written and
+ * renamed over PATH at exit. */
 typedef struct {
     const char *path;     /* --latency-out PATH (NULL: none) */
-    char tmp[4096];       /* PATH.tmp */
-    FILE *f;              /* open on tmp */
+    int open;             /* 1: af holds the temporary file */
+    atomic_file_t af;
 } latency_out_t;
 
 /* What the file says besides the histograms. */
