@@ -1,0 +1,143 @@
+/* Plan load for the executive's core (exec_core.h): every line segment
+ * checked against the kinematics, the joint segments timed (traj.c), the
+ * state set up before the first tick. */
+#include "exec_core.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "exec_limits.h"
+#include "kin/gripper.h"
+
+/* Planned start of each line segment and its continuous IK branch along the
+ * line: the controller follows a continuous branch, so the plan is refused
+ * when none exists or when it passes near a singularity. */
+static int validate_line(exec_core_t *c, const wpf_segment_t *seg, const double q_start[UR5E_DOF],
+                         wpf_error_t *err)
+{
+    double T0[16], T1[16], T_tcp_flange[16];
+    line_ref_t lr;
+    jctrl_tcp_pose(&c->jc, q_start, T0);
+    wpf_line_target(seg, T1);
+    kin_mat_inv(c->jc.T_flange_tcp, T_tcp_flange);
+    if (line_ref_init(&lr, T0, T1, seg->speed_m_s) != 0) {
+        err->line = seg->line;
+        err->col = 1;
+        snprintf(err->msg, sizeof err->msg, "line segment: non-finite start or target pose");
+        return -1;
+    }
+    /* Walk from the start (the planned configuration) to the target. */
+    double q_prev[UR5E_DOF];
+    memcpy(q_prev, q_start, sizeof q_prev);
+    for (int i = 0; i <= EXEC_LINE_CHECK_SAMPLES; i++) {
+        double s = (double)i / EXEC_LINE_CHECK_SAMPLES, T_ref[16], tw[6], T_fl[16], q[UR5E_DOF];
+        line_ref_eval(&lr, s, 0.0, T_ref, tw);
+        kin_mat_mul(T_ref, T_tcp_flange, T_fl);
+        if (ur5e_ik_nearest(T_fl, q_prev, q) != 0) {
+            err->line = seg->line;
+            err->col = 1;
+            snprintf(err->msg, sizeof err->msg,
+                     "line segment not reachable along its length: no IK solution within the limits at s = %.3f",
+                     s);
+            return -1;
+        }
+        double step = 0.0;
+        for (int j = 0; j < UR5E_DOF; j++)
+            if (fabs(q[j] - q_prev[j]) > step) step = fabs(q[j] - q_prev[j]);
+        if (step > EXEC_LINE_CHECK_MAX_STEP_RAD) {
+            err->line = seg->line;
+            err->col = 1;
+            snprintf(err->msg, sizeof err->msg,
+                     "line segment needs a joint jump of %.3g rad at s = %.3f (no continuous IK branch from its "
+                     "start; expected at most %g rad per 1/%d of the line)",
+                     step, s, EXEC_LINE_CHECK_MAX_STEP_RAD, EXEC_LINE_CHECK_SAMPLES);
+            return -1;
+        }
+        double sig = jctrl_sigma_min(&c->jc, q);
+        if (sig < EXEC_LINE_SIGMA_ACCEPT) {
+            err->line = seg->line;
+            err->col = 1;
+            snprintf(err->msg, sizeof err->msg,
+                     "singular target: line segment passes near a singularity at s = %.3f (sigma_min %.3g, "
+                     "expected at least %g)",
+                     s, sig, EXEC_LINE_SIGMA_ACCEPT);
+            return -1;
+        }
+        memcpy(q_prev, q, sizeof q_prev);
+    }
+    /* The branch followed must end at the planner's q. */
+    double dmax = 0.0;
+    for (int j = 0; j < UR5E_DOF; j++)
+        if (fabs(q_prev[j] - seg->q_target_rad[j]) > dmax) dmax = fabs(q_prev[j] - seg->q_target_rad[j]);
+    if (dmax > 1e-3) {
+        err->line = seg->q_line;
+        err->col = 1;
+        snprintf(err->msg, sizeof err->msg,
+                 "line segment's q is not on the IK branch reached continuously from its start (differs by %.3g rad)",
+                 dmax);
+        return -1;
+    }
+    return 0;
+}
+
+int exec_core_init(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *traj, double dt, wpf_error_t *err)
+{
+    return exec_core_init_scaled(c, plan, traj, dt, 1.0, err);
+}
+
+int exec_core_init_scaled(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *traj, double dt, double speed_scale,
+                          wpf_error_t *err)
+{
+    memset(c, 0, sizeof *c);
+    if (!(speed_scale > 0.0 && speed_scale <= 1.0)) {   /* also NaN */
+        err->line = 0;
+        err->col = 0;
+        snprintf(err->msg, sizeof err->msg, "speed scale %g outside (0, 1]", speed_scale);
+        return -1;
+    }
+    c->plan = plan;
+    c->traj = traj;
+    c->dt = dt;
+    c->speed_scale = speed_scale;
+    c->seg = -1;
+    fsm_init(&c->fsm);
+
+    double T_ft[16];
+    wpf_tcp_transform(plan, T_ft);
+    jctrl_params_default(&c->jc, T_ft);
+
+    gripper_params_t gp;
+    gripper_params_default(&gp);
+    for (int j = 0; j < UR5E_DOF; j++) {
+        c->limits.q_min_rad[j] = UR5E_JOINT_MIN_RAD[j];
+        c->limits.q_max_rad[j] = UR5E_JOINT_MAX_RAD[j];
+        c->limits.qd_max_rad_s[j] = UR5E_JOINT_VEL_LIMIT_RAD_S;
+        c->limits.qdd_max_rad_s2[j] = UR5E_JOINT_ACC_LIMIT_RAD_S2;
+        c->limits.following_max_rad[j] = EXEC_FOLLOWING_BOUND_RAD;
+    }
+    c->limits.grip_width_max_m = gp.width_max_m;
+    c->limits.grip_rot_max_rad = gp.rot_limit_rad;
+
+    /* Speed scale: velocity x F, acceleration x F^2 is the same trajectory
+     * played 1/F times slower (q(t) becomes q(F t)). */
+    double vmax[UR5E_DOF], amax[UR5E_DOF];
+    for (int j = 0; j < UR5E_DOF; j++) {
+        vmax[j] = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_VEL_LIMIT_RAD_S * speed_scale;
+        amax[j] = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_ACC_LIMIT_RAD_S2 * speed_scale * speed_scale;
+    }
+    if (traj_plan_build(plan, vmax, amax, traj, err) != 0) return -1;
+
+    double q_prev[UR5E_DOF];
+    memcpy(q_prev, plan->home_rad, sizeof q_prev);
+    for (int i = 0; i < plan->num_segments; i++) {
+        const wpf_segment_t *s = &plan->segments[i];
+        if (s->kind == WPF_SEG_JOINT) {
+            memcpy(q_prev, plan->waypoints_rad[s->first_waypoint + s->num_waypoints - 1], sizeof q_prev);
+        } else if (s->kind == WPF_SEG_LINE) {
+            if (validate_line(c, s, q_prev, err) != 0) return -1;
+            memcpy(q_prev, s->q_target_rad, sizeof q_prev);
+        }
+    }
+    return 0;
+}
