@@ -90,23 +90,6 @@ private:
     plan::Moment m_;
 };
 
-std::string json_escape(const std::string &in) {
-    std::string o;
-    for (const unsigned char c : in) {
-        if (c == '"' || c == '\\') {
-            o += '\\';
-            o += (char)c;
-        } else if (c < 0x20) {
-            char b[8];
-            std::snprintf(b, sizeof b, "\\u%04x", c);
-            o += b;
-        } else {
-            o += (char)c;
-        }
-    }
-    return o;
-}
-
 // Everything the summary line says, the stage count and the time per
 // category, as one JSON object (bench/bench.py reads it).
 struct RunFacts {
@@ -127,7 +110,7 @@ bool write_stats_json(const std::string &path, const RunFacts &f, const plan::Mo
     std::string j = "{\n";
     char b[512];
     auto kv = [&](const char *k, const std::string &v, bool quote) {
-        j += std::string("  \"") + k + "\": " + (quote ? "\"" + json_escape(v) + "\"" : v) + ",\n";
+        j += std::string("  \"") + k + "\": " + (quote ? plan::json_string(v) : v) + ",\n";
     };
     auto u = [&](const char *k, uint64_t v) { kv(k, std::to_string(v), false); };
     auto d = [&](const char *k, double v) {

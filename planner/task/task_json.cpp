@@ -23,23 +23,6 @@ std::string num(double v)
 
 std::string vec_json(const Eigen::Vector3d &v) { return "[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "]"; }
 
-std::string str_json(const std::string &s)
-{
-    std::string o = "\"";
-    for (const unsigned char c : s) {
-        if (c == '"' || c == '\\') {
-            o += '\\';
-            o += (char)c;
-        } else if (c < 0x20) {
-            char b[8];
-            std::snprintf(b, sizeof b, "\\u%04x", c);
-            o += b;
-        } else {
-            o += (char)c;
-        }
-    }
-    return o + "\"";
-}
 
 // {"xyz": [...], "quat_wxyz": [...]} (w >= 0), plus "down" for a piece pose.
 std::string pose_json(const Eigen::Isometry3d &T, bool with_down)
@@ -110,15 +93,33 @@ std::string stage_json(const Stage &st)
 
 }  // namespace
 
+std::string json_string(const std::string &s)
+{
+    std::string o = "\"";
+    for (const unsigned char c : s) {
+        if (c == '"' || c == '\\') {
+            o += '\\';
+            o += (char)c;
+        } else if (c < 0x20) {
+            char b[8];
+            std::snprintf(b, sizeof b, "\\u%04x", c);
+            o += b;
+        } else {
+            o += (char)c;
+        }
+    }
+    return o + "\"";
+}
+
 std::string task_json(const scene::Scene &sc, const TaskOptions &opt, const AssemblyTask &task)
 {
     const RobotModel rm(sc);
     const std::vector<Shape> wrist = rm.tcp_rigid_arm_shapes();
     std::string seq;
     for (const PieceTask &pt : task.pieces) seq += pt.piece;
-    std::string js = "{\n  \"scene\": " + str_json(sc.name) + ",\n  \"cube\": " + num(sc.cube) + ",\n  \"seed\": " +
+    std::string js = "{\n  \"scene\": " + json_string(sc.name) + ",\n  \"cube\": " + num(sc.cube) + ",\n  \"seed\": " +
                      std::to_string(opt.seed) + ",\n  \"allow_pad_rotation\": " + (opt.allow_pad_rotation ? "true" : "false") +
-                     ",\n  \"sequence\": " + str_json(seq) + ",\n  \"sequence_source\": " + str_json(task.sequence_source) +
+                     ",\n  \"sequence\": " + json_string(seq) + ",\n  \"sequence_source\": " + json_string(task.sequence_source) +
                      ",\n  \"direction_names\": [";
     for (int d = 0; d < 6; d++) js += std::string(d ? ", " : "") + "\"" + kDirName[d] + "\"";
     js += "],\n  \"pieces\": [";

@@ -16,4 +16,7 @@ namespace plan {
 // re-grasp. Uses collision_stats() like any check.
 std::string task_json(const scene::Scene &sc, const TaskOptions &opt, const AssemblyTask &task);
 
+// s as a JSON string: quoted, '"' and '\\' escaped, control characters as \u00XX.
+std::string json_string(const std::string &s);
+
 }  // namespace plan
