@@ -185,7 +185,7 @@ def main(argv=None):
     for name, n in sorted(written.items()):
         print(f"lcmlog2csv: {os.path.join(a.outdir, name + '.csv')}: {n} rows")
     if unknown:
-        print("lcmlog2csv: events of unknown types (not in msgs/): " +
+        print("lcmlog2csv: events of types it makes no table for (LCM self-test, PIECE_OBSERVATIONS): " +
               ", ".join(f"{c} x{n}" for c, n in sorted(unknown.items())), file=sys.stderr)
     if not written:
         print(f"lcmlog2csv: {a.log}: no message of a known type", file=sys.stderr)

@@ -307,8 +307,12 @@ def body_place(name, t, ts, q, tracks, plan, scene, pad_t):
 
 def report_dict(rep, path, ts, q, tracks, plan, scene, final):
     why = []
-    if rep.get("end_reason") not in (None, "end_of_plan"):
+    # The sim ends by itself at the plan's end, or by the harness's SIGINT
+    # after the executive left (tests/hil/test_hil_one_piece.sh): both normal.
+    if rep.get("end_reason") not in (None, "end_of_plan", "signal SIGINT"):
         why.append(f"the sim ended: {rep.get('end_reason')}")
+    if rep.get("blowup"):
+        why.append(f"the simulation blew up at t = {rep['blowup'].get('t_s', 0):.2f} s: {rep['blowup'].get('what')}")
     if final is not None and final[0] != 4:
         why.append(f"the executive ended in {STATE_NAMES.get(final[0], final[0])} at t = {final[2]:.2f} s" +
                    (f": {final[1]}" if final[1] else ""))
