@@ -22,6 +22,7 @@
 #include "sim_can.hpp"
 #include "sim_lcm.hpp"
 #include "sim_node.hpp"
+#include "sim_perturb.hpp"
 #include "sim_report.hpp"
 #include "sim_world.hpp"
 
@@ -52,6 +53,8 @@ struct Options {
     int rcvbuf = DEFAULT_RCVBUF_BYTES;
     double heartbeat_timeout_s = -1;  // executive lost after [s]; < 0: per mode (below)
     bool quiet = false;
+    double perturb_mm = -1, perturb_deg = 0;   // --perturb-starts MM DEG (< 0: none)
+    uint64_t seed = 1;                         // --seed N
 };
 
 void usage(FILE *f)
@@ -60,7 +63,7 @@ void usage(FILE *f)
             "usage: sim SCENE --can IFACE [--lockstep] [--rate HZ] [--report FILE] [--lcm URL]\n"
             "           [--duration S] [--settle S] [--no-exit-at-end] [--exit-after-loss S]\n"
             "           [--gripper-width M] [--emcy-on-contact] [--rcvbuf BYTES]\n"
-            "           [--heartbeat-timeout-ms MS] [--quiet]\n"
+            "           [--heartbeat-timeout-ms MS] [--perturb-starts MM DEG [--seed N]] [--quiet]\n"
             "       sim SCENE --no-can [--duration S] [--report FILE] [--lcm URL]\n"
             "  SCENE may also be given as --scene SCENE.\n"
             "  --can IFACE        be the ARM (2) and GRIPPER (3) nodes on this SocketCAN interface\n"
@@ -69,7 +72,7 @@ void usage(FILE *f)
             "                     (default: real time, physics paced by the wall clock)\n"
             "  --rate HZ          the executive's tick rate (default 500; must divide 1000)\n"
             "  --report FILE      JSON report written at exit (temp file + rename)\n"
-            "  --lcm URL          publish SIM_JOINT_STATE, SIM_PIECE_POSES, SIM_STATUS (e.g.\n"
+            "  --lcm URL          publish SIM_JOINT_STATE, SIM_PIECE_POSES, PIECE_OBSERVATIONS, SIM_STATUS (e.g.\n"
             "                     'udpm://239.255.76.67:7667?ttl=0'); default: no LCM\n"
             "  --duration S       stop after S seconds of sim time (default: until a signal or\n"
             "                     the end of the plan)\n"
@@ -83,7 +86,11 @@ void usage(FILE *f)
             "  --rcvbuf BYTES     socket receive buffer (default 4 MiB, SO_RCVBUFFORCE)\n"
             "  --heartbeat-timeout-ms MS  the executive is lost after MS without its heartbeat\n"
             "                     (default: the protocol's 350 in real time, 2000 in lockstep)\n"
-            "Exit status: 0 done (report written), 1 bus/file error, 2 bad arguments or scene.\n");
+            "  --perturb-starts MM DEG  the truth apart from the scene: every piece's start moved on\n"
+            "                     the table by up to MM mm and turned about the vertical by up to DEG\n"
+            "                     degrees, uniform per piece, seeded by --seed N (default 1); in the report\n"
+            "Exit status: 0 done (report written), 1 bus/file error, 2 bad arguments or scene,\n"
+            "3 the simulation blew up (no result).\n");
 }
 
 bool parse_double(const char *s, double *out)
@@ -182,6 +189,12 @@ int parse_args(int argc, char **argv, Options &o)
             o.heartbeat_timeout_s = ms / 1000.0;
         } else if (a == "--quiet") {
             o.quiet = true;
+        } else if (a == "--perturb-starts") {
+            if (!num(&o.perturb_mm, 0) || !num(&o.perturb_deg, 0)) return EXIT_USAGE;
+        } else if (a == "--seed") {
+            double s = 0;
+            if (!num(&s, 0)) return EXIT_USAGE;
+            o.seed = (uint64_t)s;
         } else if (!a.empty() && a[0] == '-') {
             fprintf(stderr, "sim: unknown option %s (see --help)\n", a.c_str());
             return EXIT_USAGE;
@@ -247,6 +260,13 @@ int main(int argc, char **argv)
     } catch (const std::exception &e) {
         fprintf(stderr, "sim: %s: %s\n", o.scene.c_str(), e.what());
         return EXIT_USAGE;
+    }
+    sim::StartPerturbation perturb;
+    if (o.perturb_mm >= 0) {   // the truth differs from the scene the planner saw
+        perturb.max_m = o.perturb_mm * 1e-3;
+        perturb.max_rad = o.perturb_deg * M_PI / 180.0;
+        perturb.seed = o.seed;
+        sim::perturb_starts(sc, perturb);
     }
     if (o.gripper_width_m > sc.gripper.width_max_m) {
         fprintf(stderr, "sim: --gripper-width %g exceeds the scene's gripper width_max %g\n", o.gripper_width_m,
@@ -456,6 +476,7 @@ int main(int argc, char **argv)
     const double wall = wall_now_s() - wall0;
     sim::ReportInfo info;
     info.end_reason = end_reason;
+    if (o.perturb_mm >= 0) info.perturbation_json = sim::perturbation_json(perturb);
     info.mode = o.no_can ? "none" : (o.lockstep ? "lockstep" : "realtime");
     info.wall_time_s = wall;
     info.physics_time_s = w.stats().step_wall_s;

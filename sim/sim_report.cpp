@@ -150,6 +150,8 @@ std::string report_json(World &w, const ReportInfo &info)
     for (size_t k = 0; k < info.counters.size(); k++)
         ctr += std::string(k ? ", " : "") + "\"" + esc(info.counters[k].first) +
                "\": " + std::to_string(info.counters[k].second);
+    o += "  \"perturbation\": " + (info.perturbation_json.empty() ? std::string("null") : info.perturbation_json) +
+         ",\n";
     o += "  \"counters\": {" + ctr + "}\n";
     o += "}\n";
     return o;

@@ -29,6 +29,8 @@ struct ReportInfo {
     double physics_time_s = 0;    // wall-clock time spent in World::step [s]
     // extra integer counters, e.g. CAN frames, in output order
     std::vector<std::pair<std::string, long long>> counters;
+    // the start perturbation applied (sim_perturb.hpp), a JSON object; "" for none
+    std::string perturbation_json;
 };
 
 // The report as JSON text.
