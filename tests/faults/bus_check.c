@@ -85,6 +85,8 @@ int main(int argc, char **argv)
         return 2;
     }
     long frames = 0, bad_lines = 0, rejected = 0, exec_frames = 0, sp_frames = 0, grip_sp = 0;
+    /* rejected frames between the executive's first and last frame: those it could see */
+    long rej_at_first_exec = -1, rej_at_last_exec = 0;
     int nsets = 0, have_emcy = 0, have_hold_nmt = 0, have_hb_fault = 0;
     int hold_index = -1;   /* index of the first setpoint set logged after the NMT HOLD */
     ur5e_can_emcy_t emcy;
@@ -108,6 +110,7 @@ int main(int argc, char **argv)
             rejected++;
             continue;
         }
+        const long exec_before = exec_frames;
         switch (m.kind) {
         case UR5E_CAN_MSG_ARM_SP: {
             exec_frames++;
@@ -161,6 +164,10 @@ int main(int argc, char **argv)
             }
             break;
         default: break;
+        }
+        if (exec_frames != exec_before) {
+            if (rej_at_first_exec < 0) rej_at_first_exec = rejected;
+            rej_at_last_exec = rejected;
         }
     }
     if (ferror(fp)) {
@@ -262,6 +269,7 @@ int main(int argc, char **argv)
            "max_qd_rad_s=%.6f\nmax_qdd_rad_s2=%.6f\nvel_tol_rad_s=%.6f\nacc_tol_rad_s2=%.6f\nfinal_qd_rad_s=%.6f\n",
            frames, bad_lines, rejected, exec_frames, sp_frames, grip_sp, nsets, incomplete, gaps, violations,
            first_violation, max_qd, max_qdd, vel_tol, acc_tol, final_qd);
+    printf("rejected_while_executive=%ld\n", rej_at_first_exec < 0 ? 0 : rej_at_last_exec - rej_at_first_exec);
     double final_meas_qd = -1;
     if (meas_qd_mask == 0x3) {
         final_meas_qd = 0;

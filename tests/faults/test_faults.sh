@@ -218,12 +218,13 @@ for c in cases:
                     "%s: executive rejected %d of the %d bad frames sent to it, not fatal" % (c, rej, sent),
                     "rejected %d, gateway sent %d" % (rej, sent))
             else:
-                # candump's log and the executive's count differ by a few frames under
-                # load (frames after the executive left; candump missing a few in the
-                # loaded VM): the executive must have seen and ignored most of the flood.
-                nb = int(bus.get("rejected", "0"))
+                # Only the flood frames on the bus while the executive ran (between
+                # its first and last frame in the complete, marker-bracketed log)
+                # count: the flood runs on after it left. It must have seen and
+                # ignored most of those.
+                nb = int(bus.get("rejected_while_executive", "0"))
                 res(nb > 0 and rej >= 0.5 * nb,
-                    "%s: executive rejected %d flood frames (bus log: %d), not fatal" % (c, rej, nb),
+                    "%s: executive rejected %d flood frames (bus log while it ran: %d), not fatal" % (c, rej, nb),
                     "rejected %d, bus log %d" % (rej, nb))
         if e.get("stale"):
             res(stale > 0, "%s: duplicated/late feedback dropped as stale (%d)" % (c, stale), "stale 0")
