@@ -445,17 +445,8 @@ ob::PlannerStatus AssemblyPlanner::solve(const ob::PlannerTerminationCondition &
         kit_.shortcut_stage(sp, rng_);
     }
     for (const StagePlan &sp : plans) kit_.emit_stage(sp, steps_);
-    if (!home_path.empty()) {
-        std::vector<Q> p{plans.empty() ? home : plans.back().retreat.back()};
-        p.insert(p.end(), home_path.begin(), home_path.end());
-        kit_.shortcut(p, fin, rng_);
-        Step st;
-        st.kind = Step::Joint;
-        st.q.assign(p.begin() + 1, p.end());
-        st.moment = fin;
-        st.what = "home";
-        steps_.push_back(st);
-    }
+    if (!home_path.empty())
+        kit_.emit_home(plans.empty() ? home : plans.back().retreat.back(), home_path, fin, rng_, steps_);
 
     // The whole motion as an OMPL path (joint waypoints and line steps).
     auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);

@@ -282,17 +282,7 @@ bool BaselinePlanner::solve(const Q &home, const ob::PlannerTerminationCondition
         kit_.shortcut_stage(sp, rng_);
         kit_.emit_stage(sp, steps_);
     }
-    if (!home_path.empty()) {
-        std::vector<Q> p{cur};
-        p.insert(p.end(), home_path.begin(), home_path.end());
-        kit_.shortcut(p, fin, rng_);
-        Step st;
-        st.kind = Step::Joint;
-        st.q.assign(p.begin() + 1, p.end());
-        st.moment = fin;
-        st.what = "home";
-        steps_.push_back(st);
-    }
+    if (!home_path.empty()) kit_.emit_home(cur, home_path, fin, rng_, steps_);
     return true;
 }
 

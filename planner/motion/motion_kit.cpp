@@ -445,6 +445,20 @@ void MotionKit::shortcut_stage(StagePlan &sp, ompl::RNG &rng) {
     sp.to_place.assign(p.begin() + 1, p.end());
 }
 
+void MotionKit::emit_home(const Q &from, const std::vector<Q> &home_path, const Moment &fin, ompl::RNG &rng,
+                          std::vector<Step> &out)
+{
+    std::vector<Q> p{from};
+    p.insert(p.end(), home_path.begin(), home_path.end());
+    shortcut(p, fin, rng);
+    Step st;
+    st.kind = Step::Joint;
+    st.q.assign(p.begin() + 1, p.end());
+    st.moment = fin;
+    st.what = "home";
+    out.push_back(st);
+}
+
 void MotionKit::emit_stage(const StagePlan &sp, std::vector<Step> &out) const {
     const int s = sp.stage, fg = sp.fg;
     const Stage &st = *stages_[s];

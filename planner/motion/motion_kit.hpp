@@ -154,6 +154,10 @@ public:
 
     // The step sequence of a planned stage (see StagePlan), appended to out.
     void emit_stage(const StagePlan &sp, std::vector<Step> &out) const;
+    // The joint step back home: from, then home_path (not empty), shortcut
+    // against fin, appended to out.
+    void emit_home(const Q &from, const std::vector<Q> &home_path, const Moment &fin, ompl::RNG &rng,
+                   std::vector<Step> &out);
 
 private:
     const AssemblyTask &task_;
