@@ -84,10 +84,15 @@ void World::apply_controls()
 
 void World::step()
 {
-    // Once blown up the world is frozen (it has no result to give), and a
-    // state set from outside is judged before ODE's collision sees it (a
-    // NaN there aborts in collide()).
-    if (stats_.blown_up || check_blowup()) return;
+    // Once blown up the world is frozen (it has no result to give). A state
+    // set from outside (or the initial one) is judged before ODE's collision
+    // sees it (a NaN there aborts in collide()); after a step, read_state does.
+    if (stats_.blown_up) return;
+    if (set_from_outside_) {
+        set_from_outside_ = false;
+        read_piece_state();
+        if (check_blowup(scratch_pose_, scratch_lv_, scratch_av_)) return;
+    }
     struct timespec t0, t1, c0, c1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
@@ -179,16 +184,19 @@ void World::read_state()
             dBodySetLinearVel(pc.body, 0, 0, 0);
             dBodySetAngularVel(pc.body, 0, 0, 0);
         }
-    std::vector<Eigen::Isometry3d> &pose = scratch_pose_;
-    std::vector<Eigen::Vector3d> &lv = scratch_lv_, &av = scratch_av_;
-    for (size_t i = 0; i < pieces_.size(); i++) {
-        pose[i] = piece_pose((int)i);
-        lv[i] = piece_lin_vel((int)i);
-        av[i] = piece_ang_vel((int)i);
-    }
-    monitor_.end_step(closing, pose, lv, av);
+    read_piece_state();
+    monitor_.end_step(closing, scratch_pose_, scratch_lv_, scratch_av_);
     grip_.held_piece = monitor_.held_piece();
-    check_blowup();
+    check_blowup(scratch_pose_, scratch_lv_, scratch_av_);
+}
+
+void World::read_piece_state()
+{
+    for (size_t i = 0; i < pieces_.size(); i++) {
+        scratch_pose_[i] = piece_pose((int)i);
+        scratch_lv_[i] = piece_lin_vel((int)i);
+        scratch_av_[i] = piece_ang_vel((int)i);
+    }
 }
 
 // Below the table's top by blowup_through_table_m, and over the table (a
@@ -200,13 +208,14 @@ bool World::through_table(const Eigen::Vector3d &p) const
            p.z() < scene_.table_top_z() - params_.blowup_through_table_m;
 }
 
-bool World::check_blowup()
+bool World::check_blowup(const std::vector<Eigen::Isometry3d> &pose, const std::vector<Eigen::Vector3d> &lv,
+                         const std::vector<Eigen::Vector3d> &av)
 {
     char why[160] = "";
     for (size_t i = 0; i < pieces_.size() && !why[0]; i++) {
         const char name = pieces_[i].name;
-        const double v = piece_lin_vel((int)i).norm(), w = piece_ang_vel((int)i).norm();
-        const double d = piece_pose((int)i).translation().norm();
+        const Eigen::Vector3d p = pose[i].translation();
+        const double v = lv[i].norm(), w = av[i].norm(), d = p.norm();
         // written so that a NaN anywhere is caught too
         if (!(v <= params_.blowup_speed_m_s))
             snprintf(why, sizeof why, "piece %c speed %.3g m/s (bound %g m/s)", name, v, params_.blowup_speed_m_s);
@@ -216,9 +225,9 @@ bool World::check_blowup()
         else if (!(d <= params_.blowup_distance_m))
             snprintf(why, sizeof why, "piece %c %.3g m from the world origin (bound %g m)", name, d,
                      params_.blowup_distance_m);
-        else if (through_table(piece_pose((int)i).translation()))
+        else if (through_table(p))
             snprintf(why, sizeof why, "piece %c went through the table (%.3g m below its top)", name,
-                     scene_.table_top_z() - piece_pose((int)i).translation().z());
+                     scene_.table_top_z() - p.z());
     }
     for (int j = 0; j < UR5E_DOF && !why[0]; j++)
         if (!std::isfinite(arm_.q_rad[j]) || !std::isfinite(arm_.qd_rad_s[j]))

@@ -449,6 +449,7 @@ void World::set_piece_pose(int i, const Eigen::Isometry3d &T_world_piece)
     dBodySetLinearVel(pieces_[i].body, 0, 0, 0);
     dBodySetAngularVel(pieces_[i].body, 0, 0, 0);
     dBodyEnable(pieces_[i].body);
+    set_from_outside_ = true;
 }
 
 void World::set_piece_velocity(int i, const Eigen::Vector3d &v_m_s, const Eigen::Vector3d &w_rad_s)
@@ -456,6 +457,7 @@ void World::set_piece_velocity(int i, const Eigen::Vector3d &v_m_s, const Eigen:
     dBodySetLinearVel(pieces_[i].body, v_m_s.x(), v_m_s.y(), v_m_s.z());
     dBodySetAngularVel(pieces_[i].body, w_rad_s.x(), w_rad_s.y(), w_rad_s.z());
     dBodyEnable(pieces_[i].body);
+    set_from_outside_ = true;
 }
 
 // ---------------------------------------------------------------- state access

@@ -279,7 +279,11 @@ private:
     void near(dGeomID g1, dGeomID g2);
     void merge_and_create_contacts();
     void read_state();
-    bool check_blowup();   // true (and stats_ set) on the first non-physical state
+    // True (and stats_ set) on the first non-physical state in the pieces'
+    // poses and speeds pose/lv/av (read_state's) and the arm's state.
+    bool check_blowup(const std::vector<Eigen::Isometry3d> &pose, const std::vector<Eigen::Vector3d> &lv,
+                      const std::vector<Eigen::Vector3d> &av);
+    void read_piece_state();   // scratch_pose_, scratch_lv_, scratch_av_ from the bodies
     bool through_table(const Eigen::Vector3d &p) const;
 
     Eigen::Isometry3d body_pose(dBodyID b) const;
@@ -346,6 +350,7 @@ private:
     int num_raw_ = 0;
     std::vector<Eigen::Isometry3d> scratch_pose_;  // per piece, for the monitor
     std::vector<Eigen::Vector3d> scratch_lv_, scratch_av_;
+    bool set_from_outside_ = true;   // a state set by set_piece_*: judged before the next collision
 
     Monitor monitor_;
     ArmState arm_;
