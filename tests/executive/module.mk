@@ -22,5 +22,7 @@ TEST_DEPS += $(EXEC_TEST_BINS)
 TESTS     += tests/executive/test_rt_threads.py
 # The end-of-run check in native replays (PIECE_OBSERVATIONS from the real sim, a knocked piece).
 TESTS     += tests/executive/test_endcheck.sh
+# the Python judge of a replay (tools/pylib/assembly_verdict.py) uses exec_limits.h's bound
+TESTS     += tests/executive/test_verdict_bound.py
 TEST_DEPS += $(BIN)/sim $(HIL_PLANGEN) $(BUILD)/bench/servo_peer
 TEST_DEPS += $(BIN)/executive

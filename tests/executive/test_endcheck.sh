@@ -45,7 +45,7 @@ else nok "the sim's report shows the same piece off its goal" "$(head -n 3 "$out
 # Without LCM the executive cannot see the pieces: the development replay
 # judges the sim's report the same way.
 replay knocked_nolcm "$out/knocked.yaml"
-if [ "$rc" = 4 ] && grep -q "FAILED: the executive ended DONE, but the sim's report says: piece L 4.0 mm" \
+if [ "$rc" = 4 ] && grep -Eq "FAILED: the executive ended DONE, but the sim.s report says: piece L (3\.9|4\.0)[0-9]* mm" \
      "$out/knocked_nolcm.log"; then
   ok "a piece knocked 4 mm, no LCM: replay_local exits 4 from the sim's report, naming it"
 else nok "a piece knocked 4 mm, no LCM: replay_local exits 4 from the sim's report" \

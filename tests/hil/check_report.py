@@ -5,13 +5,18 @@ no blow-up, zero unplanned contacts, no CAN frame lost or rejected at the sim.
 usage: check_report.py REPORT LABEL [--pos-mm 2] [--deg 2]"""
 import argparse
 import json
+import os
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                                "tools", "pylib"))
+import assembly_verdict as verdict  # noqa: E402
 
 ap = argparse.ArgumentParser()
 ap.add_argument("report")
 ap.add_argument("label")
-ap.add_argument("--pos-mm", type=float, default=2.0)
-ap.add_argument("--deg", type=float, default=2.0)
+ap.add_argument("--pos-mm", type=float, default=verdict.POS_BOUND_M * 1e3)
+ap.add_argument("--deg", type=float, default=verdict.ROT_BOUND_DEG)
 a = ap.parse_args()
 try:
     r = json.load(open(a.report))
@@ -28,9 +33,9 @@ def res(ok, name, why=""):
 
 
 worst = max(r["pieces"], key=lambda p: p["position_error_m"]) if r["pieces"] else None
-bad = [p for p in r["pieces"] if p["position_error_m"] > a.pos_mm * 1e-3 or p["orientation_error_deg"] > a.deg]
+bad = verdict.pieces_off(r, a.pos_mm * 1e-3, a.deg)
 res(not bad and bool(r["pieces"]), "every piece within %g mm and %g deg of its goal" % (a.pos_mm, a.deg),
-    ", ".join("%s %.1f mm %.1f deg" % (p["piece"], p["position_error_m"] * 1e3, p["orientation_error_deg"]) for p in bad))
+    ", ".join(verdict.describe_piece(p) for p in bad))
 for p in r["pieces"]:
     print("# %s: piece %s error %.3f mm %.3f deg" % (a.label, p["piece"], p["position_error_m"] * 1e3,
                                                       p["orientation_error_deg"]))

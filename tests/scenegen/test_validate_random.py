@@ -22,7 +22,7 @@ good = [("L", 0.0001, 0.05), ("T", 0.0004, 0.1)]
 cls, _ = vr.judge_report(report(good), 0, 0)
 taplib.check(cls == "assembled", "within 2 mm / 2 deg, no contact, DONE: assembled", cls)
 cls, f = vr.judge_report(report([("L", 0.0001, 0.05), ("T", 0.0041, 0.1)]), 0, 0)
-taplib.check(cls == "wrecked" and f["pieces_off"] == ["T 4.1 mm 0.1 deg"], "a piece 4.1 mm off: wrecked, named",
+taplib.check(cls == "wrecked" and f["pieces_off"] == ["piece T 4.10 mm / 0.10 deg off its goal"], "a piece 4.1 mm off: wrecked, named",
              "%s %s" % (cls, f["pieces_off"]))
 cls, f = vr.judge_report(report([("L", 0.0001, 2.5)]), 0, 0)
 taplib.check(cls == "wrecked", "a piece 2.5 deg off: wrecked", cls)

@@ -71,6 +71,9 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "pylib"))
+import assembly_verdict  # noqa: E402  (the 2 mm / 2 deg judge, one copy)
+
 LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
 NETDEV = "/proc/self/net/dev"   # the interfaces of this process's network namespace
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -99,22 +102,13 @@ def check_lcm_url(url):
     return None
 
 
-VERIFY_POS_M, VERIFY_DEG = 2e-3, 2.0   # the executive's EXEC_VERIFY_POS_M / _ROT_RAD
-
-
 def report_verdict(path):
     """None when the sim's report shows the plan's structure built, else why not."""
     try:
         r = json.load(open(path))
     except (OSError, ValueError) as e:
         return "no readable sim report %s (%s)" % (path, e)
-    if r.get("blowup"):
-        return "the simulation blew up: %s" % r["blowup"].get("what")
-    off = ["piece %s %.1f mm / %.1f deg off its goal" % (p["piece"], p["position_error_m"] * 1e3,
-                                                        p["orientation_error_deg"])
-           for p in r.get("pieces", [])
-           if not (p["position_error_m"] <= VERIFY_POS_M and p["orientation_error_deg"] <= VERIFY_DEG)]
-    return "; ".join(off) + " (bound 2 mm / 2 deg)" if off else None
+    return assembly_verdict.report_verdict(r)
 
 
 def main():

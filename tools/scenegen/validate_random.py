@@ -42,8 +42,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import scenegen  # noqa: E402
 
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "pylib"))
+import assembly_verdict as verdict  # noqa: E402
+
 REPO = os.path.dirname(os.path.dirname(HERE))
-POS_TOL_M, ORI_TOL_DEG = 0.002, 2.0     # as tests/hil: every piece within 2 mm / 2 deg
 BLOWUP_M = 0.5
 CLASSES = ("assembled", "plan-failed", "check-failed", "wrecked", "blow-up", "exec-fault")
 
@@ -91,12 +93,11 @@ def judge_report(report, exec_rc, sim_rc):
         return ("blow-up" if sim_rc not in (0, None) else "exec-fault"), {"why": "no report"}
     pieces = report.get("pieces", [])
     errs = [(p["piece"], p.get("position_error_m"), p.get("orientation_error_deg")) for p in pieces]
-    off = [(L, e, d) for L, e, d in errs if not (finite(e) and finite(d) and e <= POS_TOL_M and d <= ORI_TOL_DEG)]
+    off = verdict.pieces_off(report)
     facts = {
         "max_position_error_m": report.get("max_position_error_m"),
         "max_orientation_error_deg": report.get("max_orientation_error_deg"),
-        "pieces_off": ["%s %.1f mm %.1f deg" % (L, 1000 * e, d) if finite(e) and finite(d) else "%s non-finite" % L
-                       for L, e, d in off],
+        "pieces_off": [verdict.describe_piece(p) for p in off],
         "unplanned_contacts": report.get("unplanned_contacts"),
         "unplanned_robot_contacts": report.get("unplanned_robot_contacts"),
         "unplanned_piece_motions": report.get("unplanned_piece_motions"),

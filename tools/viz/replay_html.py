@@ -36,6 +36,9 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import vizlib as V  # noqa: E402
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "pylib"))
+import assembly_verdict as verdict  # noqa: E402
+
 import numpy as np  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -43,7 +46,6 @@ VIEWER_DIR = os.path.join(HERE, "viewer")
 THREE_DIR = os.path.join(V.BUILD_DIR, "viz", "npm", "node_modules", "three")
 LCM_MAGIC = b"\xed\xa1\xda\x01"
 # The bounds the tests hold a replay to (tests/hil/check_report.py defaults).
-BOUND_POS_M, BOUND_DEG = 0.002, 2.0
 STATE_NAMES = {0: "INIT", 1: "READY", 2: "RUNNING", 3: "PAUSED", 4: "DONE", 5: "FAULT", 6: "ESTOP"}
 
 
@@ -318,13 +320,12 @@ def report_dict(rep, path, ts, q, tracks, plan, scene, final):
                    (f": {final[1]}" if final[1] else ""))
     pieces = []
     for p in rep.get("pieces", []):
-        ok = p["position_error_m"] <= BOUND_POS_M and p["orientation_error_deg"] <= BOUND_DEG
+        ok = verdict.piece_ok(p)
         pieces.append({"piece": p["piece"], "pos_mm": p["position_error_m"] * 1e3, "deg": p["orientation_error_deg"],
                        "cells_mm": p.get("cells_error_m", 0.0) * 1e3, "held": p.get("held_at_end", False),
                        "at_rest": p.get("at_rest", True), "ok": ok, "final": p.get("final")})
         if not ok:
-            why.append(f"piece {p['piece']} is {p['position_error_m'] * 1e3:.2f} mm / {p['orientation_error_deg']:.2f} deg"
-                       f" from its goal (bound {BOUND_POS_M * 1e3:g} mm / {BOUND_DEG:g} deg)")
+            why.append(f"{verdict.describe_piece(p)} ({verdict.bound_text()})")
     episodes = []
     for e in rep.get("episodes", []):
         t0 = float(e.get("t_start_s", e.get("t_s", 0.0)))
