@@ -14,6 +14,17 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "tools", "pylib"))
+import atomic_write  # noqa: E402
+
+
+def write_atomic(path, text, mode="w"):
+    return atomic_write.write_atomic(path, text, mode, make_dirs=True)
+
+
+def write_with(path, writer):
+    return atomic_write.write_with(path, writer, make_dirs=True)
+
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -150,21 +161,6 @@ def hist_pct(hist, q):
         if acc >= need:
             return b
     return max(hist)
-
-
-def write_atomic(path, text, mode="w"):
-    d = os.path.dirname(path) or "."
-    os.makedirs(d, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=d, prefix="." + os.path.basename(path) + ".")
-    try:
-        with os.fdopen(fd, mode) as f:
-            f.write(text)
-        os.chmod(tmp, 0o644)   # mkstemp makes it 0600
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def save_json(out, name, obj):

@@ -27,6 +27,8 @@ import tempfile
 import time
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(REPO, "tools", "pylib"))
+from atomic_write import write_atomic  # noqa: E402
 SHARES = ("collision", "ik", "nn", "shortcut", "task", "rest")
 
 
@@ -103,9 +105,7 @@ def emit(meta, runs, md_path):
                 "solved runs; counters and time shares are medians; load = mean 1-minute load average before "
                 "each run." % (meta["date"], took, [round(x, 2) for x in meta["load_end"]],
                                meta["cmd"]), ""]
-        with open(md_path + ".tmp", "w") as f:
-            f.write("\n".join(head + lines) + "\n")
-        os.replace(md_path + ".tmp", md_path)
+        write_atomic(md_path, "\n".join(head + lines) + "\n")
 
 
 def main():
@@ -157,9 +157,7 @@ def main():
             "load_end": list(os.getloadavg()), "formations": a.formations.split(","),
             "variants": [v[0] for v in variants]}
     if a.json:
-        with open(a.json + ".tmp", "w") as f:
-            json.dump({"meta": meta, "runs": runs}, f, indent=1)
-        os.replace(a.json + ".tmp", a.json)
+        write_atomic(a.json, json.dumps({"meta": meta, "runs": runs}, indent=1))
     emit(meta, runs, a.md)
     return 0
 

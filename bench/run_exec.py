@@ -11,7 +11,7 @@ import statistics
 import subprocess
 import sys
 
-from benchlib import REPO, log, machine_info, run, run_with_beside
+from benchlib import REPO, log, machine_info, run, run_with_beside, write_with
 
 
 # ---------------------------------------------------------------- executive
@@ -534,7 +534,6 @@ def plot_exec(cfg, data):
         ax.legend(fontsize=8)
     fig.tight_layout()
     path = os.path.join(cfg.out, "exec_latency.png")
-    fig.savefig(path + ".tmp.png", dpi=110)
-    os.replace(path + ".tmp.png", path)
+    write_with(path, lambda tmp: fig.savefig(tmp, dpi=110))
     plt.close(fig)
     return os.path.relpath(path, REPO)

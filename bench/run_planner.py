@@ -10,7 +10,7 @@ import statistics
 import subprocess
 import time
 
-from benchlib import PAPER_MEANS, PAPER_TABLE2, REPO, TARGETS, log, machine_info, pct, run, write_atomic
+from benchlib import PAPER_MEANS, PAPER_TABLE2, REPO, TARGETS, log, machine_info, pct, run, write_atomic, write_with
 
 
 # ------------------------------------------------------------------ planner
@@ -333,7 +333,6 @@ def plot_planner(cfg, data):
     fig.legend(handles=handles, fontsize=8, loc="lower center", ncol=4)
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     path = os.path.join(cfg.out, "planner_time_boxplot.png")
-    fig.savefig(path + ".tmp.png", dpi=110)
-    os.replace(path + ".tmp.png", path)
+    write_with(path, lambda tmp: fig.savefig(tmp, dpi=110))
     plt.close(fig)
     return os.path.relpath(path, REPO)

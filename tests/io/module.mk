@@ -9,3 +9,5 @@ $(IO_TEST_BIN): $(call objs,tests/io/test_atomic_file.c) $(LIB_IO)
 
 TESTS     += $(IO_TEST_BIN)
 TEST_DEPS += $(IO_TEST_BIN)
+# tools/pylib/atomic_write.py, the Python tools' twin of it.
+TESTS     += tests/io/test_atomic_write.py

@@ -134,9 +134,7 @@ def udp_stats(out, spy_pid, logger_pid=None):
     if logger_pid:
         n, rxq, drops = of(logger_pid)
         rows += [("logger_sockets", n), ("logger_rx_queue", rxq), ("logger_drops", drops)]
-    with open(out + ".tmp", "w") as f:
-        f.write("key\tvalue\n" + "".join(f"{k}\t{v}\n" for k, v in rows))
-    os.rename(out + ".tmp", out)
+    V.write_atomic(out, "key\tvalue\n" + "".join(f"{k}\t{v}\n" for k, v in rows))
 
 
 def main():

@@ -30,6 +30,8 @@ import sys
 import zlib
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "pylib"))
+from atomic_write import write_atomic  # noqa: E402,F401  (validate_random uses it from here)
 import geom  # noqa: E402
 import soma  # noqa: E402
 import structure as st  # noqa: E402
@@ -324,14 +326,6 @@ def generate(kind, seed, formation=None, pieces=None, name=None, repo=soma.REPO)
     header.append("Made by: %s -o FILE (the same arguments give the same file)." % cmd)
     return scene_text(name or "gen_%s_%d" % (kind.replace("-", "_"), seed), header, struct, pl, starts,
                       data, sequence)
-
-
-def write_atomic(path, text):
-    d = os.path.dirname(os.path.abspath(path))
-    tmp = os.path.join(d, ".%s.tmp.%d" % (os.path.basename(path), os.getpid()))
-    with open(tmp, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
 
 
 def main(argv=None):

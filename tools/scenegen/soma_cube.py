@@ -17,6 +17,8 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "pylib"))
+from atomic_write import write_atomic  # noqa: E402,F401  (validate_random uses it from here)
 import soma  # noqa: E402
 
 N = 3
@@ -137,13 +139,6 @@ def pieces_of_grid(g):
     for b, L in enumerate(g):
         out.setdefault(L, []).append(cell_of(b))
     return {L: sorted(c) for L, c in out.items()}
-
-
-def write_atomic(path, text):
-    tmp = "%s.tmp.%d" % (path, os.getpid())
-    with open(tmp, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
 
 
 def main(argv=None):

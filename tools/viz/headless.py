@@ -15,8 +15,12 @@ import re
 import select
 import shutil
 import subprocess
+import sys
 import tempfile
 import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "pylib"))
+from atomic_write import write_atomic  # noqa: E402
 
 CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
 FLAGS = ["--headless=new", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
@@ -141,11 +145,7 @@ class Browser:
 
     def screenshot(self, path):
         data = base64.b64decode(self.send("Page.captureScreenshot", format="png")["data"])
-        tmp = path + ".tmp"
-        with open(tmp, "wb") as f:
-            f.write(data)
-        os.replace(tmp, path)
-        return path
+        return write_atomic(path, data, "wb")
 
     def problems(self, allowed_url):
         """Console errors, uncaught exceptions, failed requests and any request

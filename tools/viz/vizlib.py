@@ -27,6 +27,18 @@ MSGS_DIR = os.path.join(REPO, "msgs")
 if MSGS_DIR not in sys.path:
     sys.path.insert(0, MSGS_DIR)
 import lcm_channels as CHANNELS  # noqa: E402
+# tools/pylib: the atomic writer the Python tools share
+PYLIB_DIR = os.path.join(REPO, "tools", "pylib")
+if PYLIB_DIR not in sys.path:
+    sys.path.insert(0, PYLIB_DIR)
+import atomic_write  # noqa: E402
+from atomic_write import write_atomic  # noqa: E402,F401
+
+
+def write_atomically(path, writer):
+    """writer(tmp_path) writes the file, then it replaces path (directories made)."""
+    return atomic_write.write_with(path, writer, make_dirs=True)
+
 
 DOF = 6
 MAX_SHAPES = 12
@@ -542,17 +554,3 @@ def image_stats(path):
     grey = a.mean(axis=2)
     colours = len(np.unique(a.reshape(-1, 3).astype(np.uint32) @ np.array([65536, 256, 1], dtype=np.uint32)))
     return im.width, im.height, colours, float(grey.std())
-
-
-def write_atomically(path, writer):
-    """writer(tmp_path) writes the file; then it is renamed onto path."""
-    d = os.path.dirname(os.path.abspath(path))
-    os.makedirs(d, exist_ok=True)
-    root, ext = os.path.splitext(path)
-    tmp = f"{root}.tmp{os.getpid()}{ext}"
-    try:
-        writer(tmp)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
