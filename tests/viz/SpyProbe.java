@@ -51,7 +51,9 @@ public class SpyProbe {
     static final long WAIT_WINDOW_MS = 120_000;  // lcm-spy start-up on a loaded machine
     static final long WAIT_OPEN_MS = 300_000;    // the test's set-up of the traffic
     static final long WAIT_LIVE_MS = 60_000;     // every awaited channel listed with a rate
-    static final long WAIT_GO_MS = 300_000;      // the rest of the traffic
+    // The rest of the traffic: a slowed live replay on a loaded machine took 420 s,
+    // so the bound is the runner's per-program limit (tests/run.sh TEST_TIMEOUT).
+    static final long WAIT_GO_MS = 900_000;
     static final long WAIT_VIEWERS_MS = 20_000;  // lcm-spy opens a viewer per double-click
     static final long PAINT_MS = 1500;           // viewers paint; the Hz column refreshes once a second
     static final int TILE_W = 640, TILE_H = 600, TILE_COLS = 3;  // 3 x 2 tiles fill the 1920x1200 screen
