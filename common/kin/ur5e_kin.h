@@ -38,6 +38,8 @@ extern const double UR5E_JOINT_MAX_RAD[UR5E_DOF];
 #define UR5E_JOINT_VEL_LIMIT_RAD_S 3.14159265358979323846
 /* Joint acceleration limit [rad/s^2] used for time parameterisation. */
 #define UR5E_JOINT_ACC_LIMIT_RAD_S2 8.0
+/* Joint jerk limit [rad/s^3] of time parameterisation and the executive's limit layer. */
+#define UR5E_JOINT_JERK_LIMIT_RAD_S3 100.0
 
 /* Forward kinematics: flange pose in the base frame. */
 void ur5e_fk(const double q[UR5E_DOF], double T_base_flange[16]);

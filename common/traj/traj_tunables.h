@@ -1,0 +1,30 @@
+/* Tunables of the trajectory core (common/traj), with units, in one place.
+ * The joint limits themselves are common/kin/ur5e_kin.h's; how these were
+ * chosen is in common/traj/README.md. */
+#ifndef TRAJ_TUNABLES_H
+#define TRAJ_TUNABLES_H
+
+/* Joint paths: largest deviation of a blend from the planned polyline, every joint [rad]. */
+#define TC_BLEND_DEV_RAD          0.02
+/* Segment durations grow by this factor per pass where a constraint fails [1]. */
+#define TC_SLOW_FACTOR            1.02
+/* Passes of the duration fit, at most [count]. */
+#define TC_MAX_ITER               600
+/* Candidate jerk-ramp fractions of a transition: TC_RHO_STEPS values up to 1/2 [count]. */
+#define TC_RHO_STEPS              20
+
+/* Lines: transit part (TCP) [m/s], [m/s^2], [m/s^3]. */
+#define TC_LINE_TRANSIT_M_S       0.25
+#define TC_LINE_ACC_M_S2          1.0
+#define TC_LINE_JERK_M_S3         10.0
+/* Lines: orientation change [rad/s], [rad/s^2], [rad/s^3]. */
+#define TC_LINE_ROT_VEL_RAD_S     0.8
+#define TC_LINE_ROT_ACC_RAD_S2    2.0
+#define TC_LINE_ROT_JERK_RAD_S3   20.0
+/* Contact zones: the last TC_CONTACT_ZONE_M before contact at the end of an
+ * approach or insertion, the first after a pick or release at the start of a
+ * lift or retreat, at TC_CONTACT_ZONE_M_S (or the plan's line speed if lower). */
+#define TC_CONTACT_ZONE_M         0.004
+#define TC_CONTACT_ZONE_M_S       0.02
+
+#endif
