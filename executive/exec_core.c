@@ -93,11 +93,17 @@ static void enter_segment(exec_core_t *c, const exec_feedback_t *fb)
     switch (s->kind) {
     case WPF_SEG_JOINT: {
         c->interval = 0;
-        const traj_interval_t *planned = &c->traj->intervals[c->traj->first_interval[c->seg]];
-        /* Start from where the arm is commanded now, not where the plan assumed. */
-        (void)traj_interval_from(&c->iv, c->sp.q_rad, planned->q_end, c->traj->vel_max_rad_s,
-                                 c->traj->acc_max_rad_s2);
-        c->prof = c->iv.profile;
+        c->traj_t = 0.0;
+        c->traj_hint = 0;
+        /* Start from where the arm is commanded now: when that is not the
+         * planned start (home within EXEC_HOME_TOL_RAD, a line's settling),
+         * the segment is re-timed from there (bounded, no allocation). */
+        const tc_piece_t *p0 = &c->traj->pieces[c->traj->seg[c->seg].first_piece];
+        int same = c->traj->seg[c->seg].num_pieces > 0;
+        for (int j = 0; j < UR5E_DOF && same; j++) same = p0->p0[j] == c->sp.q_rad[j];
+        if (!same && traj_joint_pieces(c->traj, c->plan, c->seg, c->sp.q_rad) != 0)
+            exec_core_fault(c, EXEC_FAULT_LIMIT, 0, 0, "segment %d (plan line %d): cannot time the joint segment",
+                            c->seg, s->line);
         break;
     }
     case WPF_SEG_LINE: {
@@ -105,11 +111,9 @@ static void enter_segment(exec_core_t *c, const exec_feedback_t *fb)
         jctrl_tcp_pose(&c->jc, c->sp.q_rad, T0);
         wpf_line_target(s, T1);
         int rc = line_ref_init(&c->line, T0, T1, s->speed_m_s);
-        /* Speed scale: the line's path profile (speed and rotation rate x F,
-         * accelerations x F^2) runs 1/F times slower along the same line. */
-        c->line.s_vel_max *= c->speed_scale;
-        c->line.s_acc_max *= c->speed_scale * c->speed_scale;
-        if (rc != 0 || sprofile_move(&c->prof, 0.0, 1.0, c->line.s_vel_max, c->line.s_acc_max) != 0)
+        c->traj_t = 0.0;
+        c->traj_hint = 0;
+        if (rc != 0 || c->traj->seg[c->seg].num_pieces <= 0)
             exec_core_fault(c, EXEC_FAULT_LIMIT, 0, 0, "segment %d (plan line %d): cannot build the line reference",
                             c->seg, s->line);
         break;
@@ -134,44 +138,49 @@ static void enter_segment(exec_core_t *c, const exec_feedback_t *fb)
     }
 }
 
-/* Advance the active profile by one tick (pause-aware). */
-static void advance_profile(exec_core_t *c, double s_vel_max, double s_acc_max)
+/* Advance the trajectory time by one tick. PAUSE ramps the time rate to 0
+ * (the arm stops on its path), RESUME back to 1, each over pause_ramp_s. */
+static void advance_time(exec_core_t *c)
 {
-    if (c->fsm.state == FSM_PAUSED && !c->stopping) {
-        /* Stop on the path at full deceleration from where we are. */
-        (void)sprofile_stop(&c->prof, c->s, c->ds, s_acc_max);
-        c->prof_t = 0.0;
-        c->stopping = 1;
-    } else if (c->fsm.state == FSM_RUNNING && c->stopping) {
-        c->resume_pending = 1;
+    const double target = c->fsm.state == FSM_PAUSED ? 0.0 : 1.0;
+    /* A ramp runs to its end before the next begins: r' stays continuous. */
+    if (target != c->rate_to && c->rate == c->rate_to) {
+        c->rate_from = c->rate;
+        c->rate_to = target;
+        c->rate_t = 0.0;
     }
-    if (c->resume_pending && c->prof_t >= c->prof.duration) {
-        /* At rest again: a new move from here to the end. */
-        (void)sprofile_move(&c->prof, c->s, 1.0, s_vel_max, s_acc_max);
-        c->prof_t = 0.0;
-        c->stopping = 0;
-        c->resume_pending = 0;
+    const double r_prev = c->rate;
+    if (c->rate != c->rate_to) {
+        c->rate_t += c->dt;
+        const double u = c->rate_t / c->pause_ramp_s;
+        c->rate = u >= 1.0 ? c->rate_to : c->rate_from + (c->rate_to - c->rate_from) * tc_shape(0.5, u);
     }
-    c->prof_t += c->dt;
-    sprofile_eval(&c->prof, c->prof_t, &c->s, &c->ds);
+    c->stopping = c->rate < 1.0;
+    c->traj_t += 0.5 * (r_prev + c->rate) * c->dt;
+}
+
+static const tc_piece_t *seg_pieces(const exec_core_t *c, int *n)
+{
+    const traj_seg_t *ts = &c->traj->seg[c->seg];
+    *n = ts->num_pieces;
+    return &c->traj->pieces[ts->first_piece];
 }
 
 static step_result_t step_joint(exec_core_t *c, exec_setpoint_t *sp)
 {
     const wpf_segment_t *seg = &c->plan->segments[c->seg];
-    double qd[UR5E_DOF];
-    advance_profile(c, c->iv.s_vel_max, c->iv.s_acc_max);
-    traj_interval_eval(&c->iv, c->s, c->ds, sp->q_rad, qd);
-    if (c->s >= 1.0 && !c->stopping) {
-        c->interval++;
-        if (c->interval >= seg->num_waypoints) return STEP_DONE;
-        c->iv = c->traj->intervals[c->traj->first_interval[c->seg] + c->interval];
-        /* The planned start of this interval is the waypoint just reached, exactly. */
-        c->prof = c->iv.profile;
-        c->prof_t = 0.0;
-        c->s = 0.0;
-        c->ds = 0.0;
+    int n;
+    const tc_piece_t *pc = seg_pieces(c, &n);
+    advance_time(c);
+    const double T = c->traj->seg[c->seg].duration_s;
+    if (c->traj_t >= T) {
+        /* The end exactly: the last waypoint. */
+        memcpy(sp->q_rad, c->plan->waypoints_rad[seg->first_waypoint + seg->num_waypoints - 1], sizeof sp->q_rad);
+        c->s = 1.0;
+        return c->fsm.state == FSM_RUNNING ? STEP_DONE : STEP_CONTINUE;
     }
+    tc_eval(pc, n, UR5E_DOF, c->traj_t, &c->traj_hint, sp->q_rad, NULL, NULL, NULL);
+    c->s = T > 0.0 ? c->traj_t / T : 1.0;
     return STEP_CONTINUE;
 }
 
@@ -180,9 +189,32 @@ static step_result_t step_line(exec_core_t *c, const exec_feedback_t *fb, exec_s
     const wpf_segment_t *seg = &c->plan->segments[c->seg];
     double T_ref[16], twist[6], qd[UR5E_DOF];
     jctrl_info_t info;
+    if (c->settling == 2) {
+        /* The controller's residual velocity to exact rest along a cubic in
+         * velocity (v, a continuous; jerk <= (6 |v0| + 4 T |a0|) / T^2). */
+        c->brake_t += c->dt;
+        const double T = EXEC_LINE_BRAKE_S, u = c->brake_t / T;
+        for (int j = 0; j < UR5E_DOF; j++) {
+            double v = u >= 1.0 ? 0.0
+                                : c->brake_v0[j] * (2 * u * u * u - 3 * u * u + 1) +
+                                      T * c->brake_a0[j] * (u * u * u - 2 * u * u + u);
+            sp->q_rad[j] = c->sp.q_rad[j] + v * c->dt;
+        }
+        return u >= 1.0 ? STEP_DONE : STEP_CONTINUE;
+    }
     if (!c->settling) {
-        advance_profile(c, c->line.s_vel_max, c->line.s_acc_max);
-        if (c->s >= 1.0 && !c->stopping) c->settling = 1;
+        int n;
+        const tc_piece_t *pc = seg_pieces(c, &n);
+        advance_time(c);
+        if (c->traj_t >= c->traj->seg[c->seg].duration_s) {
+            c->s = 1.0;
+            c->ds = 0.0;
+            if (c->fsm.state == FSM_RUNNING) c->settling = 1;
+        } else {
+            tc_eval(pc, n, 1, c->traj_t, &c->traj_hint, &c->s, &c->ds, NULL, NULL);
+            c->ds *= c->rate;   /* d s / d t of the loop, during a pause ramp too */
+            if (c->s > 1.0) c->s = 1.0;
+        }
     } else {
         c->settle_t += c->dt;
     }
@@ -193,6 +225,17 @@ static step_result_t step_line(exec_core_t *c, const exec_feedback_t *fb, exec_s
     c->sigma_min = info.sigma_min;
     if (info.pos_err_m > c->tracking_pos_max_m) c->tracking_pos_max_m = info.pos_err_m;
     if (info.rot_err_rad > c->tracking_rot_max_rad) c->tracking_rot_max_rad = info.rot_err_rad;
+    /* Jerk: the controller limits velocity and acceleration; the change of
+     * acceleration per tick is clamped here to the planned jerk (per joint,
+     * inside the acceleration limit, which the previous tick respected). */
+    for (int j = 0; j < UR5E_DOF && rc == JCTRL_OK; j++) {
+        const double jd = c->traj->jerk_max_rad_s3[j] * c->dt, amax = c->jc.qdd_max_rad_s2[j];
+        double a = (qd[j] - c->sp.qd_rad_s[j]) / c->dt;
+        const double lo = c->sp.qdd_rad_s2[j] - jd, hi = c->sp.qdd_rad_s2[j] + jd;
+        a = a < lo ? lo : (a > hi ? hi : a);
+        a = a < -amax ? -amax : (a > amax ? amax : a);
+        qd[j] = c->sp.qd_rad_s[j] + a * c->dt;
+    }
     for (int j = 0; j < UR5E_DOF; j++) sp->q_rad[j] = c->sp.q_rad[j] + qd[j] * c->dt;
     if (rc == JCTRL_SINGULAR) {
         exec_core_fault(c, EXEC_FAULT_SINGULARITY, 0, 0,
@@ -218,13 +261,21 @@ static step_result_t step_line(exec_core_t *c, const exec_feedback_t *fb, exec_s
         for (int j = 0; j < UR5E_DOF; j++)
             if (fabs(qd[j]) > qd_abs) qd_abs = fabs(qd[j]);
         if (info.pos_err_m < EXEC_LINE_SETTLE_POS_M && info.rot_err_rad < EXEC_LINE_SETTLE_ROT_RAD &&
-            qd_abs < EXEC_LINE_SETTLE_QD_RAD_S)
-            return STEP_DONE;
+            qd_abs < EXEC_LINE_SETTLE_QD_RAD_S) {
+            c->settling = 2;   /* brake the residual velocity (next ticks), then done */
+            c->brake_t = 0.0;
+            memcpy(c->brake_v0, c->sp.qd_rad_s, sizeof c->brake_v0);
+            memcpy(c->brake_a0, c->sp.qdd_rad_s2, sizeof c->brake_a0);
+        }
         if (c->settle_t > EXEC_LINE_SETTLE_MAX_S) {
             if (info.pos_err_m <= EXEC_TRACKING_BOUND_M && info.rot_err_rad <= EXEC_TRACKING_BOUND_RAD &&
                 qd_abs < 10.0 * EXEC_LINE_SETTLE_QD_RAD_S) {
                 c->line_settle_timeouts++;
-                return STEP_DONE;
+                c->settling = 2;
+                c->brake_t = 0.0;
+                memcpy(c->brake_v0, c->sp.qd_rad_s, sizeof c->brake_v0);
+                memcpy(c->brake_a0, c->sp.qdd_rad_s2, sizeof c->brake_a0);
+                return STEP_CONTINUE;
             }
             exec_core_fault(c, EXEC_FAULT_TRACKING_ERROR, 0, 0,
                             "segment %d (plan line %d): did not settle at the target within %g s (error %.4g m, %.4g "
@@ -339,6 +390,12 @@ int exec_limit_layer(const exec_limits_t *lim, const exec_setpoint_t *prev, cons
                      lim->qdd_max_rad_s2[j]);
             return EXEC_LIMIT_REFUSED;
         }
+        double jk = (a - prev->qdd_rad_s2[j]) / dt;
+        if (fabs(jk) > lim->qddd_max_rad_s3[j] * (1.0 + EXEC_LIMIT_JERK_REL_TOL)) {
+            snprintf(why, (size_t)why_len, "joint %d jerk %.6f rad/s^3 over the limit %.6f", j + 1, jk,
+                     lim->qddd_max_rad_s3[j]);
+            return EXEC_LIMIT_REFUSED;
+        }
     }
     if (!isfinite(sp->grip_width_m) || !isfinite(sp->grip_rotation_rad) || !isfinite(sp->grip_force_n) ||
         sp->grip_width_m < 0.0 || sp->grip_width_m > lim->grip_width_max_m ||
@@ -440,7 +497,10 @@ int exec_core_tick(exec_core_t *c, const exec_feedback_t *fb, exec_cmd_t cmd, ex
         c->tracking_pos_m = 0.0;
         c->tracking_rot_rad = 0.0;
     }
-    for (int j = 0; j < UR5E_DOF; j++) sp.qd_rad_s[j] = (sp.q_rad[j] - c->sp.q_rad[j]) / c->dt;
+    for (int j = 0; j < UR5E_DOF; j++) {
+        sp.qd_rad_s[j] = (sp.q_rad[j] - c->sp.q_rad[j]) / c->dt;
+        sp.qdd_rad_s2[j] = (sp.qd_rad_s[j] - c->sp.qd_rad_s[j]) / c->dt;
+    }
 
     /* Following error against fresh feedback while the plan moves the arm
      * (not in the hold: the hold decelerates whatever the arm does). */
@@ -461,7 +521,12 @@ int exec_core_tick(exec_core_t *c, const exec_feedback_t *fb, exec_cmd_t cmd, ex
 
     /* The limit layer: the one check every setpoint passes just before it leaves. */
     char why[160];
-    int lim = exec_limit_layer(&c->limits, &c->sp, &sp, q_meas, q_cmd_meas, c->dt, why, (int)sizeof why);
+    /* The hold after a fault decelerates at the acceleration limit: jerk is not judged there. */
+    exec_limits_t hold_limits = c->limits;
+    for (int j = 0; j < UR5E_DOF; j++) hold_limits.qddd_max_rad_s3[j] = INFINITY;
+    const int holding = c->fsm.state == FSM_FAULT || c->fsm.state == FSM_ESTOP;
+    int lim = exec_limit_layer(holding ? &hold_limits : &c->limits, &c->sp, &sp, q_meas, q_cmd_meas, c->dt, why,
+                               (int)sizeof why);
     if (lim != EXEC_LIMIT_OK) {
         if (lim == EXEC_LIMIT_FOLLOWING) {
             const int line = c->seg >= 0 && c->seg < c->plan->num_segments ? c->plan->segments[c->seg].line : 0;
@@ -471,12 +536,16 @@ int exec_core_tick(exec_core_t *c, const exec_feedback_t *fb, exec_cmd_t cmd, ex
             exec_core_fault(c, EXEC_FAULT_LIMIT, 0, 0, "limit layer refused a setpoint (segment %d): %s", c->seg, why);
         }
         hold_setpoint(c, &sp);
-        for (int j = 0; j < UR5E_DOF; j++) sp.qd_rad_s[j] = (sp.q_rad[j] - c->sp.q_rad[j]) / c->dt;
+        for (int j = 0; j < UR5E_DOF; j++) {
+            sp.qd_rad_s[j] = (sp.q_rad[j] - c->sp.q_rad[j]) / c->dt;
+            sp.qdd_rad_s2[j] = (sp.qd_rad_s[j] - c->sp.qd_rad_s[j]) / c->dt;
+        }
         /* The hold itself is not judged by the following bound (it only decelerates). */
-        if (exec_limit_layer(&c->limits, &c->sp, &sp, NULL, NULL, c->dt, why, (int)sizeof why) != EXEC_LIMIT_OK) {
+        if (exec_limit_layer(&hold_limits, &c->sp, &sp, NULL, NULL, c->dt, why, (int)sizeof why) != EXEC_LIMIT_OK) {
             /* Not even the hold passes (e.g. a non-finite previous state): repeat the last good setpoint. */
             sp = c->sp;
             memset(sp.qd_rad_s, 0, sizeof sp.qd_rad_s);
+            memset(sp.qdd_rad_s2, 0, sizeof sp.qdd_rad_s2);
         }
     }
     c->sp = sp;
@@ -504,8 +573,7 @@ double exec_core_segment_progress(const exec_core_t *c)
     if (c->seg < 0) return 0.0;
     if (c->seg >= c->plan->num_segments) return 1.0;
     const wpf_segment_t *s = &c->plan->segments[c->seg];
-    if (s->kind == WPF_SEG_JOINT && s->num_waypoints > 0)
-        return ((double)c->interval + (c->s < 1.0 ? c->s : 1.0)) / s->num_waypoints;
+    if (s->kind == WPF_SEG_JOINT && s->num_waypoints > 0) return c->s < 1.0 ? c->s : 1.0;
     if (s->kind == WPF_SEG_LINE) return c->s;
     return 0.0;
 }

@@ -56,6 +56,7 @@ typedef struct {
     double grip_width_m;              /* commanded opening [m] */
     double grip_rotation_rad;         /* commanded pad rotation [rad] */
     double grip_force_n;              /* commanded force limit [N] */
+    double qdd_rad_s2[UR5E_DOF];      /* commanded joint acceleration = (qd - qd_prev) / dt [rad/s^2] */
 } exec_setpoint_t;
 
 /* Limits checked by the limit layer (the full hardware limits). */
@@ -63,6 +64,7 @@ typedef struct {
     double q_min_rad[UR5E_DOF], q_max_rad[UR5E_DOF];   /* position [rad] */
     double qd_max_rad_s[UR5E_DOF];                      /* velocity [rad/s] */
     double qdd_max_rad_s2[UR5E_DOF];                    /* acceleration [rad/s^2] */
+    double qddd_max_rad_s3[UR5E_DOF];                   /* jerk [rad/s^3] (INFINITY: not checked, the hold) */
     double grip_width_max_m;                            /* [m] */
     double grip_rot_max_rad;                            /* [rad] */
     double following_max_rad[UR5E_DOF];                 /* |last setpoint - measured| while moving [rad] */
@@ -102,9 +104,18 @@ typedef struct {
     sprofile_t prof;              /* active path-parameter profile */
     double prof_t;                /* time into prof [s] */
     double s, ds;                 /* path parameter and its rate [1], [1/s] */
+    double traj_t;                /* joint / line segment: time along its pieces [s] */
+    int traj_hint;                /* piece index of the last evaluation */
+    double rate;                  /* pause/resume: trajectory time per loop time [1] */
+    double rate_from, rate_to;    /* the ramp of rate in progress [1] */
+    double rate_t;                /* time into it [s] */
+    double pause_ramp_s;          /* duration of a pause or resume ramp (exec_core_init) [s] */
     int stopping;                 /* PAUSED: prof is a stop profile */
     int resume_pending;           /* RESUME arrived while still decelerating */
-    int settling;                 /* line: reference at the target, waiting for the arm */
+    int settling;                 /* line: 1 reference at the target, waiting for the arm; 2 braking to rest */
+    double brake_t;               /* line: time into the brake [s] */
+    double brake_v0[UR5E_DOF];    /* line: velocity and acceleration when the brake began [rad/s], [rad/s^2] */
+    double brake_a0[UR5E_DOF];
     double settle_t;              /* line: time spent settling [s] */
     long grip_ticks;              /* grip: ticks since the command */
     uint16_t grip_counter;        /* grip: SYNC counter of the first grip setpoint */

@@ -14,8 +14,9 @@
  * line: the controller follows a continuous branch, so the plan is refused
  * when none exists or when it passes near a singularity. */
 static int validate_line(exec_core_t *c, const wpf_segment_t *seg, const double q_start[UR5E_DOF],
-                         wpf_error_t *err)
+                         double dq_ds_max[UR5E_DOF], wpf_error_t *err)
 {
+    memset(dq_ds_max, 0, sizeof(double) * UR5E_DOF);
     double T0[16], T1[16], T_tcp_flange[16];
     line_ref_t lr;
     jctrl_tcp_pose(&c->jc, q_start, T0);
@@ -43,8 +44,12 @@ static int validate_line(exec_core_t *c, const wpf_segment_t *seg, const double 
             return -1;
         }
         double step = 0.0;
-        for (int j = 0; j < UR5E_DOF; j++)
+        for (int j = 0; j < UR5E_DOF; j++) {
             if (fabs(q[j] - q_prev[j]) > step) step = fabs(q[j] - q_prev[j]);
+            /* |dq/ds| along the line: the line's profile keeps the joints within their limits. */
+            double d = fabs(q[j] - q_prev[j]) * EXEC_LINE_CHECK_SAMPLES;
+            if (d > dq_ds_max[j]) dq_ds_max[j] = d;
+        }
         if (step > EXEC_LINE_CHECK_MAX_STEP_RAD) {
             err->line = seg->line;
             err->col = 1;
@@ -81,6 +86,33 @@ static int validate_line(exec_core_t *c, const wpf_segment_t *seg, const double 
     return 0;
 }
 
+/* Duration of the rate ramp of a pause or resume: the trajectory time is
+ * slowed, q(tau(t)), so a setpoint's acceleration is r^2 a + r' v and its
+ * jerk r^3 j + 3 r r' a + r'' v with the planned v, a, j: the ramp is long
+ * enough that these stay within the limit layer's limits (checked on a grid
+ * of the ramp, worst case of every term). */
+static double pause_ramp_time(const exec_core_t *c)
+{
+    const double F = c->speed_scale, rho = 0.5;
+    const double v = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_VEL_LIMIT_RAD_S * F;
+    const double a = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_ACC_LIMIT_RAD_S2 * F * F;
+    const double j = EXEC_PLAN_LIMIT_FRACTION * EXEC_JERK_LIMIT_RAD_S3 * F * F * F;
+    const double a_lim = UR5E_JOINT_ACC_LIMIT_RAD_S2, j_lim = EXEC_JERK_LIMIT_RAD_S3;
+    for (int k = 1; k <= EXEC_PAUSE_RAMP_STEPS; k++) {
+        const double T = k * EXEC_PAUSE_RAMP_STEP_S;
+        int ok = 1;
+        for (int i = 0; i <= 100 && ok; i++) {
+            const double u = i / 100.0;
+            const double r = 1.0 - tc_shape(rho, u);
+            const double dr = (u <= 0.5 ? 4.0 * u : 4.0 * (1.0 - u)) / T;   /* g' of rho = 1/2 */
+            const double ddr = 4.0 / (T * T);                                 /* |g''| of rho = 1/2 */
+            if (r * r * a + dr * v > a_lim || r * r * r * j + 3.0 * r * dr * a + ddr * v > j_lim) ok = 0;
+        }
+        if (ok) return T;
+    }
+    return EXEC_PAUSE_RAMP_STEPS * EXEC_PAUSE_RAMP_STEP_S;
+}
+
 int exec_core_init(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *traj, double dt, wpf_error_t *err)
 {
     return exec_core_init_scaled(c, plan, traj, dt, 1.0, err);
@@ -114,6 +146,7 @@ int exec_core_init_scaled(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *t
         c->limits.q_max_rad[j] = UR5E_JOINT_MAX_RAD[j];
         c->limits.qd_max_rad_s[j] = UR5E_JOINT_VEL_LIMIT_RAD_S;
         c->limits.qdd_max_rad_s2[j] = UR5E_JOINT_ACC_LIMIT_RAD_S2;
+        c->limits.qddd_max_rad_s3[j] = EXEC_JERK_LIMIT_RAD_S3;
         c->limits.following_max_rad[j] = EXEC_FOLLOWING_BOUND_RAD;
     }
     c->limits.grip_width_max_m = gp.width_max_m;
@@ -121,12 +154,17 @@ int exec_core_init_scaled(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *t
 
     /* Speed scale: velocity x F, acceleration x F^2 is the same trajectory
      * played 1/F times slower (q(t) becomes q(F t)). */
-    double vmax[UR5E_DOF], amax[UR5E_DOF];
+    double vmax[UR5E_DOF], amax[UR5E_DOF], jmax[UR5E_DOF];
+    const double F = speed_scale;
     for (int j = 0; j < UR5E_DOF; j++) {
-        vmax[j] = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_VEL_LIMIT_RAD_S * speed_scale;
-        amax[j] = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_ACC_LIMIT_RAD_S2 * speed_scale * speed_scale;
+        vmax[j] = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_VEL_LIMIT_RAD_S * F;
+        amax[j] = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_ACC_LIMIT_RAD_S2 * F * F;
+        jmax[j] = EXEC_PLAN_LIMIT_FRACTION * EXEC_JERK_LIMIT_RAD_S3 * F * F * F;
     }
-    if (traj_plan_build(plan, vmax, amax, traj, err) != 0) return -1;
+    if (traj_plan_build2(plan, vmax, amax, jmax, F, traj, err) != 0) return -1;
+    c->rate = 1.0;
+    c->rate_from = c->rate_to = 1.0;
+    c->pause_ramp_s = pause_ramp_time(c);
 
     double q_prev[UR5E_DOF];
     memcpy(q_prev, plan->home_rad, sizeof q_prev);
@@ -135,7 +173,19 @@ int exec_core_init_scaled(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *t
         if (s->kind == WPF_SEG_JOINT) {
             memcpy(q_prev, plan->waypoints_rad[s->first_waypoint + s->num_waypoints - 1], sizeof q_prev);
         } else if (s->kind == WPF_SEG_LINE) {
-            if (validate_line(c, s, q_prev, err) != 0) return -1;
+            double dq_ds[UR5E_DOF];
+            if (validate_line(c, s, q_prev, dq_ds, err) != 0) return -1;
+            double T0[16], T1[16];
+            line_ref_t lr;
+            jctrl_tcp_pose(&c->jc, q_prev, T0);
+            wpf_line_target(s, T1);
+            if (line_ref_init(&lr, T0, T1, s->speed_m_s) != 0 ||
+                traj_line_pieces(traj, plan, i, lr.length_m, lr.angle_rad, dq_ds) != 0) {
+                err->line = s->line;
+                err->col = 1;
+                snprintf(err->msg, sizeof err->msg, "cannot time this line segment (common/traj)");
+                return -1;
+            }
             memcpy(q_prev, s->q_target_rad, sizeof q_prev);
         }
     }

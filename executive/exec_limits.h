@@ -15,6 +15,10 @@
 #define EXEC_PLAN_LIMIT_FRACTION 0.9
 /* Relative tolerance of the limit layer's velocity / acceleration checks (double-precision setpoints) [1]. */
 #define EXEC_LIMIT_CHECK_REL_TOL 1e-9
+/* ... of its jerk check: third differences amplify the rounding of q by 1/dt^3 [1]. */
+#define EXEC_LIMIT_JERK_REL_TOL  1e-6
+/* Limit layer jerk bound (the hold after a fault is acceleration-limited only) [rad/s^3]. */
+#define EXEC_JERK_LIMIT_RAD_S3   UR5E_JOINT_JERK_LIMIT_RAD_S3
 
 /* Line segments: the reference's TCP acceleration and the orientation's speed / acceleration. */
 #define EXEC_LINE_ACC_M_S2       0.5     /* [m/s^2] */
@@ -25,6 +29,10 @@
 #define EXEC_LINE_SETTLE_ROT_RAD 1e-4    /* [rad] */
 #define EXEC_LINE_SETTLE_QD_RAD_S 2e-3   /* [rad/s] */
 #define EXEC_LINE_SETTLE_MAX_S   1.0     /* longest settling before giving up [s] */
+/* Lines: |dq/ds| s' (s'', s''') within this fraction of the planned joint limits; the rest is the curvature's [1]. */
+#define EXEC_LINE_JOINT_LIMIT_FRACTION 0.5
+/* Line end: the settled arm's residual velocity is braked to exact rest over this (jerk-limited) [s]. */
+#define EXEC_LINE_BRAKE_S        0.08
 /* Tracking-error bound on line segments (commanded reference vs measured TCP). */
 #define EXEC_TRACKING_BOUND_M    1e-3    /* [m] */
 #define EXEC_TRACKING_BOUND_RAD  0.02    /* [rad] */
@@ -39,6 +47,14 @@
 /* Load-time check of a line segment: IK samples along the line. */
 #define EXEC_LINE_CHECK_SAMPLES  64      /* [count] */
 #define EXEC_LINE_CHECK_MAX_STEP_RAD 0.2 /* largest joint change between samples [rad] */
+
+/* Predicted robot time (--check): a grip takes |dw| / this + EXEC_GRIP_PREDICT_SETTLE_S (the sim's fingers). */
+#define EXEC_GRIP_PREDICT_M_S    0.05    /* [m/s] */
+#define EXEC_GRIP_PREDICT_SETTLE_S 0.1   /* [s] */
+
+/* Pause / resume: the trajectory's time rate ramps over the shortest multiple of this that keeps the limits. */
+#define EXEC_PAUSE_RAMP_STEP_S   0.05    /* [s] */
+#define EXEC_PAUSE_RAMP_STEPS    400     /* [count] */
 
 /* Gripper. */
 #define EXEC_GRIP_FORCE_N        20.0    /* commanded force limit [N] */

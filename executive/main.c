@@ -24,11 +24,14 @@
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: executive --check PLAN\n"
+            "usage: executive --check PLAN [--timing-json FILE]\n"
             "       executive --can IFACE PLAN [--rate HZ] [--lockstep] [--realtime-priority enforce|try|off]\n"
             "                 [--lcm URL | --no-lcm] [--feedback-timeout-ms MS] [--recorder PATH]\n"
             "                 [--telemetry-every N] [--heartbeat-timeout-ms MS] [--speed-scale F]\n"
             "                 [--latency-out FILE] [--verify off|auto|require]\n"
+            "  --check PLAN     validate; print the predicted robot time (and the old trapezoid-per-\n"
+            "                   waypoint time); --timing-json FILE: per segment kind, plan line,\n"
+            "                   duration, stop flags, line zones, written atomically\n"
             "  --speed-scale F  0 < F <= 1 (default 1), like a teach pendant's speed slider: joint\n"
             "                   segments planned with velocity limits x F and acceleration limits x F^2,\n"
             "                   line segments at speed x F (same paths, 1/F times as long); grips\n"
@@ -61,7 +64,9 @@ int main(int argc, char **argv)
         usage(stdout);
         return EXEC_EXIT_DONE;
     }
-    if (argc == 3 && strcmp(argv[1], "--check") == 0) return check_executive(argv[2], EXEC_RATE_DEFAULT_HZ);
+    if (argc == 3 && strcmp(argv[1], "--check") == 0) return check_executive(argv[2], EXEC_RATE_DEFAULT_HZ, NULL);
+    if (argc == 5 && strcmp(argv[1], "--check") == 0 && strcmp(argv[3], "--timing-json") == 0)
+        return check_executive(argv[2], EXEC_RATE_DEFAULT_HZ, argv[4]);
 
     static char default_recorder[256];
     snprintf(default_recorder, sizeof default_recorder, "%s/executive-flight-recorder-%ld.txt",

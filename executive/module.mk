@@ -11,7 +11,7 @@ $(LIB_EXEC): $(call objs,$(EXEC_LIB_SRCS))
 	@mkdir -p $(dir $@)
 	$(AR) rcs $@ $^
 
-EXEC_LINK_LIBS := $(LIB_EXEC) $(LIB_WPF) $(LIB_CANPROTO) $(LIB_LCMTYPES) $(LIB_KIN) $(LIB_IO) $(LIB_SIG)
+EXEC_LINK_LIBS := $(LIB_EXEC) $(LIB_TRAJ) $(LIB_WPF) $(LIB_CANPROTO) $(LIB_LCMTYPES) $(LIB_KIN) $(LIB_IO) $(LIB_SIG)
 
 $(BIN)/executive: $(call objs,executive/main.c) $(EXEC_LINK_LIBS)
 	@mkdir -p $(dir $@)

@@ -22,6 +22,7 @@
 #include "endcheck.h"
 #include "exec_core.h"
 #include "exec_limits.h"
+#include "io/atomic_file.h"
 #include "latency.h"
 #include "lcm_io.h"
 #include "plan_load.h"
@@ -488,13 +489,31 @@ static int load_plan(run_ctx_t *c, const char *path, double rate_hz, double spee
     return EXEC_EXIT_BAD_INPUT;
 }
 
-int check_executive(const char *path, double rate_hz)
+int check_executive(const char *path, double rate_hz, const char *timing_json)
 {
     run_ctx_t *c = &g_run;
     if (load_plan(c, path, rate_hz, 1.0) != EXEC_EXIT_DONE) return EXEC_EXIT_BAD_INPUT;
     char summary[256];
     plan_summary(&c->plan, summary, sizeof summary);
     printf("%s: valid: %s; joint motion %.3f s\n", path, summary, c->traj.total_duration_s);
+    double motion_s, old_s;
+    traj_totals(&c->traj, &c->plan, &motion_s, &old_s);
+    const double grips_s = traj_grip_estimate(&c->plan);
+    printf("predicted robot time: %.3f s (motion %.3f s, grips %.3f s estimated); trapezoid per waypoint: %.3f s\n",
+           motion_s + grips_s, motion_s, grips_s, old_s + grips_s);
+    if (timing_json != NULL) {
+        static char buf[WPF_MAX_SEGMENTS * 320 + 512];
+        size_t len = 0;
+        char msg[ATOMIC_FILE_MSG_LEN];
+        if (traj_timing_json(&c->traj, &c->plan, buf, sizeof buf, &len) != 0) {
+            fprintf(stderr, "executive: --timing-json: the timing does not fit the buffer\n");
+            return EXEC_EXIT_BAD_INPUT;
+        }
+        if (atomic_file_write_all(timing_json, buf, len, 0, msg, sizeof msg) != 0) {
+            fprintf(stderr, "executive: --timing-json: %s\n", msg);
+            return EXEC_EXIT_BAD_INPUT;
+        }
+    }
     return EXEC_EXIT_DONE;
 }
 

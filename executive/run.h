@@ -61,7 +61,9 @@ typedef struct {
 
 /* --check: load and validate the whole plan (as before a run), print a
  * one-line summary. Returns EXEC_EXIT_DONE or EXEC_EXIT_BAD_INPUT. */
-int check_executive(const char *path, double rate_hz);
+/* --check: load and validate, print the predicted robot time (new timing and
+ * the old trapezoids); timing_json (or NULL): the per-segment timing, atomically. */
+int check_executive(const char *path, double rate_hz, const char *timing_json);
 
 /* Load the plan, connect, run it. Returns an EXEC_EXIT_* status. */
 int run_executive(const run_options_t *opt);

@@ -21,6 +21,9 @@
 #ifndef EXEC_TRAJ_H
 #define EXEC_TRAJ_H
 
+#include <stddef.h>
+
+#include "traj/traj_core.h"
 #include "wpf/wpf.h"
 
 /* A 1-D profile of the path parameter s. */
@@ -55,6 +58,24 @@ typedef struct {
     sprofile_t profile;         /* move 0 -> 1 */
 } traj_interval_t;
 
+/* Pieces of the whole plan (common/traj): per joint segment
+ * TC_JOINT_PIECES_MAX(waypoints + 1), per line TC_LINE_PIECES_MAX. */
+#define TRAJ_MAX_PIECES (4 * WPF_MAX_WAYPOINTS + (6 + TC_LINE_PIECES_MAX) * WPF_MAX_SEGMENTS)
+
+/* The timing of one segment of the plan (joint and line segments). */
+typedef struct {
+    int first_piece;          /* index into traj_plan_t.pieces, -1: no pieces (grip, event) */
+    int cap_pieces;           /* pieces reserved there */
+    int num_pieces;           /* pieces in use */
+    double duration_s;        /* this timing's duration [s] */
+    double trapezoid_s;       /* the old timing (a trapezoid per waypoint / per line) [s] */
+    double zone_start_m;      /* line: slow contact zone at the start (0: none) [m] */
+    double zone_end_m;        /* line: ... at the end [m] */
+    double zone_speed_m_s;    /* line: speed in the zones [m/s] */
+    double transit_m_s;       /* line: transit speed [m/s] */
+    int stops;                /* joint: stops (the end included) */
+} traj_seg_t;
+
 /* All joint intervals of a plan, in segment order (fixed storage). */
 typedef struct {
     int num_intervals;
@@ -63,13 +84,46 @@ typedef struct {
     double vel_max_rad_s[UR5E_DOF];          /* limits planned with [rad/s] */
     double acc_max_rad_s2[UR5E_DOF];         /* [rad/s^2] */
     double total_duration_s;                 /* sum of the joint intervals' durations [s] */
+    /* The timing that runs (common/traj). */
+    double jerk_max_rad_s3[UR5E_DOF];        /* [rad/s^3] */
+    double speed_scale;                      /* [1] */
+    int num_pieces;
+    tc_piece_t pieces[TRAJ_MAX_PIECES];
+    traj_seg_t seg[WPF_MAX_SEGMENTS];
 } traj_plan_t;
+
+/* Joint limits of the timing that runs: vel, acc as traj_plan_build, jerk. */
+void traj_joint_limits(const traj_plan_t *tp, tc_limits_t *lim);
+/* (Re)build the pieces of joint segment i of the plan from q_start (at load:
+ * the planned start; at run time: the commanded position). Returns 0 or -1. */
+int traj_joint_pieces(traj_plan_t *tp, const wpf_plan_t *plan, int i, const double q_start[UR5E_DOF]);
+/* Contact zones of line segment i, inferred from its neighbours: the end when
+ * a closing grip, a pick or a place follows; the start after a pick, a place
+ * or a grip. */
+void traj_line_zones(const wpf_plan_t *plan, int i, int *zone_start, int *zone_end);
+/* Build the pieces of line segment i: length [m], rotation [rad], the
+ * largest |dq_j/ds| along it [rad] (IK samples). Returns 0 or -1. */
+int traj_line_pieces(traj_plan_t *tp, const wpf_plan_t *plan, int i, double length_m, double angle_rad,
+                     const double dq_ds_max[UR5E_DOF]);
+/* Sum of the new timing over the plan, and of the old one [s] (motion only). */
+void traj_totals(const traj_plan_t *tp, const wpf_plan_t *plan, double *new_s, double *old_s);
+/* Estimated time of the plan's grips [s] (EXEC_GRIP_PREDICT_*: the gripper is waited for). */
+double traj_grip_estimate(const wpf_plan_t *plan);
+/* The per-segment timing as JSON into buf (kind, plan line, duration, stop
+ * flags, line zones). Returns 0, or -1 when cap is too small. */
+int traj_timing_json(const traj_plan_t *tp, const wpf_plan_t *plan, char *buf, size_t cap, size_t *len_out);
 
 /* Build the interval table: each joint segment starts where the plan says the
  * previous motion ended (home, the last waypoint, a line's q). Returns 0 or
  * -1 with err filled (line of the offending segment). */
 int traj_plan_build(const wpf_plan_t *plan, const double vel_max_rad_s[UR5E_DOF],
                     const double acc_max_rad_s2[UR5E_DOF], traj_plan_t *tp, wpf_error_t *err);
+/* The new timing's joint pieces as well (common/traj, jerk limit jerk_max):
+ * traj_plan_build, then every joint segment from its planned start. Lines
+ * are timed by the caller (traj_line_pieces: it knows their geometry). */
+int traj_plan_build2(const wpf_plan_t *plan, const double vel_max_rad_s[UR5E_DOF],
+                     const double acc_max_rad_s2[UR5E_DOF], const double jerk_max_rad_s3[UR5E_DOF],
+                     double speed_scale, traj_plan_t *tp, wpf_error_t *err);
 
 /* (Re)compute an interval from q_start to q_end (used at run time when the
  * actual start differs from the planned one). Returns 0 or -1 (non-finite). */

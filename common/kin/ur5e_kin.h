@@ -39,7 +39,7 @@ extern const double UR5E_JOINT_MAX_RAD[UR5E_DOF];
 /* Joint acceleration limit [rad/s^2] used for time parameterisation. */
 #define UR5E_JOINT_ACC_LIMIT_RAD_S2 8.0
 /* Joint jerk limit [rad/s^3] of time parameterisation and the executive's limit layer. */
-#define UR5E_JOINT_JERK_LIMIT_RAD_S3 100.0
+#define UR5E_JOINT_JERK_LIMIT_RAD_S3 400.0
 
 /* Forward kinematics: flange pose in the base frame. */
 void ur5e_fk(const double q[UR5E_DOF], double T_base_flange[16]);

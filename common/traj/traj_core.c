@@ -7,6 +7,8 @@
 /* Largest polyline a single fit handles; longer ones are split into chunks
  * that start and end at rest [segments]. */
 #define TC_CHUNK_SEGS 128
+/* Chunks up to this many segments also try a stop at each waypoint [segments]. */
+#define TC_GREEDY_MAX_SEGS 32
 
 static double shape_g(double rho, double u)
 {
@@ -66,6 +68,8 @@ double tc_transition_time(const tc_limits_t *lim, const double *va, const double
     *rho_out = best_rho;
     return best;
 }
+
+double tc_shape(double rho, double u) { return shape_g(rho, u < 0.0 ? 0.0 : (u > 1.0 ? 1.0 : u)); }
 
 double tc_duration(const tc_piece_t *pc, int n) { return n > 0 ? pc[n - 1].t0_s + pc[n - 1].dur_s : 0.0; }
 
@@ -153,6 +157,45 @@ static int fit_pass(chunk_t *c, const tc_limits_t *lim)
             n++;
         }
     return n;
+}
+
+static double chunk_time(const chunk_t *c)
+{
+    double t = 0.0;
+    for (int k = 0; k < c->m; k++) t += c->D[k];
+    for (int k = 0; k <= c->m; k++)
+        if (c->stop[k]) t += (k > 0 ? c->Te[k - 1] : 0.0) / 2.0 + (k < c->m ? c->Ts[k] : 0.0) / 2.0;
+    return t;
+}
+
+/* Fit the durations from the velocity-limited ones, to convergence. */
+static int fit_from(chunk_t *c, const tc_limits_t *lim, const double *D0)
+{
+    memcpy(c->D, D0, sizeof(double) * (size_t)c->m);
+    for (int it = 0; fit_pass(c, lim) > 0;)
+        if (++it >= TC_MAX_ITER) return TC_ENOCONV;
+    return TC_OK;
+}
+
+/* Blend where it pays: from all blends (except the forced stops), each
+ * interior waypoint in turn becomes a stop when that makes the chunk faster
+ * (a sharp corner is faster through rest than through a slow blend). */
+static int fit_chunk(chunk_t *c, const tc_limits_t *lim)
+{
+    double D0[TC_CHUNK_SEGS];
+    memcpy(D0, c->D, sizeof(double) * (size_t)c->m);
+    if (fit_from(c, lim, D0) != TC_OK) return TC_ENOCONV;
+    double best = chunk_time(c);
+    for (int k = 1; k < c->m && c->m <= TC_GREEDY_MAX_SEGS; k++) {
+        if (c->stop[k]) continue;
+        c->stop[k] = 1;
+        if (fit_from(c, lim, D0) == TC_OK && chunk_time(c) < best) {
+            best = chunk_time(c);
+        } else {
+            c->stop[k] = 0;
+        }
+    }
+    return fit_from(c, lim, D0);
 }
 
 static int put_piece(tc_piece_t *out, int cap, int *np, double *t, double T, double rho, int stop_end,
@@ -252,9 +295,7 @@ int tc_joint_build(const double (*wp)[TC_MAX_DOF], int n, const unsigned char *s
         }
         if (c.m == 0) break;
         c.stop[c.m] = 1;
-        int it = 0;
-        while (fit_pass(&c, lim) > 0)
-            if (++it >= TC_MAX_ITER) return TC_ENOCONV;
+        if (fit_chunk(&c, lim) != TC_OK) return TC_ENOCONV;
         int rc = emit_chunk(&c, wp[i0], dim, out, cap, n_out, &t);
         if (rc != TC_OK) return rc;
     }

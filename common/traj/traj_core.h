@@ -94,6 +94,9 @@ int tc_line_build(double zone_start_s, double zone_end_s, double v_zone_s, const
 void tc_eval(const tc_piece_t *pc, int n, int dim, double t, int *hint, double *q, double *qd, double *qdd,
              double *qddd);
 
+/* The transition shape g(u), u in [0, 1], with jerk-ramp fraction rho in (0, 1/2]. */
+double tc_shape(double rho, double u);
+
 /* End time of the pieces [s]. */
 double tc_duration(const tc_piece_t *pc, int n);
 

@@ -14,17 +14,17 @@
 #define TC_RHO_STEPS              20
 
 /* Lines: transit part (TCP) [m/s], [m/s^2], [m/s^3]. */
-#define TC_LINE_TRANSIT_M_S       0.25
-#define TC_LINE_ACC_M_S2          1.0
-#define TC_LINE_JERK_M_S3         10.0
+#define TC_LINE_TRANSIT_M_S       0.3
+#define TC_LINE_ACC_M_S2          2.5
+#define TC_LINE_JERK_M_S3         40.0
 /* Lines: orientation change [rad/s], [rad/s^2], [rad/s^3]. */
-#define TC_LINE_ROT_VEL_RAD_S     0.8
-#define TC_LINE_ROT_ACC_RAD_S2    2.0
-#define TC_LINE_ROT_JERK_RAD_S3   20.0
+#define TC_LINE_ROT_VEL_RAD_S     1.5
+#define TC_LINE_ROT_ACC_RAD_S2    3.0
+#define TC_LINE_ROT_JERK_RAD_S3   40.0
 /* Contact zones: the last TC_CONTACT_ZONE_M before contact at the end of an
  * approach or insertion, the first after a pick or release at the start of a
  * lift or retreat, at TC_CONTACT_ZONE_M_S (or the plan's line speed if lower). */
-#define TC_CONTACT_ZONE_M         0.004
-#define TC_CONTACT_ZONE_M_S       0.02
+#define TC_CONTACT_ZONE_M         0.002
+#define TC_CONTACT_ZONE_M_S       0.03
 
 #endif

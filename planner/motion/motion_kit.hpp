@@ -9,6 +9,7 @@
 #include "moment.hpp"
 #include "motion.hpp"
 #include "task/task.hpp"
+#include "traj/traj_tunables.h"
 
 #include <ompl/util/RandomNumbers.h>
 
@@ -35,8 +36,10 @@ struct MotionParams {
     double pregrasp_distance = 0.06;  // pre-grasp offset along -TCP z [m] (task layer's value)
     double lift_m = 0.04;             // straight lift after the pick, world +z [m]
     double retreat_m = 0.06;          // straight retreat after the release, along -TCP z [m]
-    double speed_approach_m_s = 0.05; // line speed near pieces [m/s]
-    double speed_free_m_s = 0.10;     // line speed for the longer approach to the pre-grasp [m/s]
+    // Line speeds are the transit speed (common/traj): the executive slows the
+    // contact ends (TC_CONTACT_ZONE_M at TC_CONTACT_ZONE_M_S) itself.
+    double speed_approach_m_s = TC_LINE_TRANSIT_M_S; // line speed near pieces [m/s]
+    double speed_free_m_s = TC_LINE_TRANSIT_M_S;     // line speed for the longer approach to the pre-grasp [m/s]
     int shortcut_iters = 40;          // random shortcut attempts per joint path
     bool shortcut = true;
     bool return_home = true;          // end the plan with a joint path back to home

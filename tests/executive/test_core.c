@@ -342,9 +342,17 @@ static void test_limit_layer(void)
     /* velocity 3.0 rad/s reached from 2.99 (accel 5 rad/s^2): legal */
     sp = prev;
     prev.qd_rad_s[0] = 2.99;
+    prev.qdd_rad_s2[0] = 5.0;   /* ... from 5 rad/s^2: no jerk */
     sp.q_rad[0] += 3.0 * dt;
     sp.qd_rad_s[0] = 3.0;
     CHECK(exec_limit_layer(L, &prev, &sp, NULL, NULL, dt, why, sizeof why) == 0, "legal refused: %s", why);
+    /* the same from 4 rad/s^2: jerk 500 rad/s^3 over the limit; from 4.5: 250, legal */
+    prev.qdd_rad_s2[0] = 4.0;
+    CHECK(exec_limit_layer(L, &prev, &sp, NULL, NULL, dt, why, sizeof why) == EXEC_LIMIT_REFUSED && strstr(why, "jerk"),
+          "jerk 500 rad/s^3 passed (%s)", why);
+    prev.qdd_rad_s2[0] = 4.5;
+    CHECK(exec_limit_layer(L, &prev, &sp, NULL, NULL, dt, why, sizeof why) == 0, "jerk 250 rad/s^3 refused: %s", why);
+    prev.qdd_rad_s2[0] = 0.0;
     /* velocity over pi */
     sp = prev;
     prev.qd_rad_s[0] = 3.14;

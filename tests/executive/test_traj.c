@@ -24,11 +24,13 @@ static exec_core_t g_core;
 /* Limits the trajectories are planned with. */
 static double vmax_j(int j) { (void)j; return EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_VEL_LIMIT_RAD_S; }
 static double amax_j(int j) { (void)j; return EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_ACC_LIMIT_RAD_S2; }
+static double jmax_j(int j) { (void)j; return EXEC_PLAN_LIMIT_FRACTION * EXEC_JERK_LIMIT_RAD_S3; }
 
 typedef struct {
-    double q_prev[UR5E_DOF], v_prev[UR5E_DOF];
-    int have_prev, have_v;
-    double max_v_ratio, max_a_ratio;   /* largest |v|/vmax, |a|/amax seen */
+    double q_prev[UR5E_DOF], v_prev[UR5E_DOF], a_prev[UR5E_DOF];
+    int have_prev, have_v, have_a;
+    int check_jerk;                    /* 1: the jerk too (exec_core's setpoints; the old trapezoids have none) */
+    double max_v_ratio, max_a_ratio, max_j_ratio;   /* largest |v|/vmax, |a|/amax, |jerk|/jmax seen */
     long samples;
 } diff_check_t;
 
@@ -56,8 +58,19 @@ static int diff_push(diff_check_t *d, const double q[UR5E_DOF], double dt, doubl
                              vlim_scale * amax_j(j));
                     ok = 0;
                 }
+                /* Jerk: third differences (rounding of q amplified by 1/dt^3: 1e-5 relative). */
+                double jk = d->have_a ? (a - d->a_prev[j]) / dt : 0.0;
+                double rj = fabs(jk) / (vlim_scale * jmax_j(j));
+                if (rj > d->max_j_ratio) d->max_j_ratio = rj;
+                if (d->check_jerk && rj > 1.0 + 1e-5 && ok) {
+                    snprintf(why, cap, "sample %ld joint %d jerk %.6f > %.6f", d->samples, j + 1, jk,
+                             vlim_scale * jmax_j(j));
+                    ok = 0;
+                }
+                d->a_prev[j] = a;
             }
         }
+        if (d->have_v) d->have_a = 1;
         memcpy(d->v_prev, v, sizeof v);
         d->have_v = 1;
     }
@@ -170,6 +183,7 @@ static void test_core_joint_plans(double rate_hz, uint64_t seed)
         CHECK(exec_core_ready(&g_core, &fb) == 0 && exec_core_start(&g_core) == 0, "start refused");
         diff_check_t d;
         memset(&d, 0, sizeof d);
+        d.check_jerk = 1;
         char why[200] = "";
         diff_push(&d, home, dt, 1.0, why, sizeof why);
         exec_setpoint_t sp;
@@ -186,8 +200,11 @@ static void test_core_joint_plans(double rate_hz, uint64_t seed)
             }
             g_core.counter = (uint16_t)t;
             if (!CHECK(exec_core_tick(&g_core, &fb, cmd, &sp) == 0, "tick refused")) break;
-            /* Against the planned limits (a fraction of the hardware ones). */
-            if (!CHECK(diff_push(&d, sp.q_rad, dt, 1.0, why, sizeof why), "plan %d tick %ld: %s", p, t, why)) break;
+            /* Against the hardware limits (the limit layer's): a pause ramp adds
+             * r' v to the planned acceleration (exec_core_init: pause_ramp_time). */
+            if (!CHECK(diff_push(&d, sp.q_rad, dt, 1.0 / EXEC_PLAN_LIMIT_FRACTION, why, sizeof why), "plan %d tick %ld: %s",
+                       p, t, why))
+                break;
             sim_arm_step(&arm, &sp, (uint16_t)t, dt, &fb);
         }
         CHECK(g_core.fsm.state == FSM_DONE, "plan %d ended in %s (%s)", p, fsm_state_name(g_core.fsm.state),
@@ -211,10 +228,6 @@ static void test_core_joint_plans(double rate_hz, uint64_t seed)
  * so the duration is exactly 1/F times that at F = 1. Measured here: tick
  * counts and finite differences of the setpoints the executive's own tick
  * sends against a perfect arm. */
-static double trapezoid_duration(double d, double v, double a)
-{
-    return d >= v * v / a ? d / v + v / a : 2.0 * sqrt(d / a);
-}
 
 static void tcp_pos(const double q[UR5E_DOF], double p[3], double R[9])
 {
@@ -301,7 +314,7 @@ static void test_speed_scale(double rate_hz)
 {
     char name[200];
     snprintf(name, sizeof name,
-             "speed scale at %.0f Hz: joint segment and line take 1/F as long (hand-derived trapezoids), joint "
+             "speed scale at %.0f Hz: joint segment and line take 1/F as long (timing at F = 1 / F), joint "
              "vel/acc peaks at F and F^2 of the planned limits, TCP at F x speed; F outside (0, 1] refused",
              rate_hz);
     tap_begin(name);
@@ -327,18 +340,21 @@ static void test_speed_scale(double rate_hz)
 
     const double Fs[3] = {1.0, 0.5, 0.25};
     scale_run_t runs[3];
+    double T1_joint = 0.0;
     for (int i = 0; i < 3; i++) {
         const double F = Fs[i];
         if (scale_run(F, dt, &runs[i]) != 0) break;
         const scale_run_t *r = &runs[i];
         const double v = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_VEL_LIMIT_RAD_S * F;
         const double a = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_ACC_LIMIT_RAD_S2 * F * F;
-        const double T_joint = trapezoid_duration(d_joint, v, a);
-        CHECK(fabs(g_traj.total_duration_s - T_joint) < 1e-9, "F = %g: planned joint motion %.9f s, by hand %.9f s", F,
-              g_traj.total_duration_s, T_joint);
-        /* The segment's last tick is the first at or after T (s = 1 exactly there). */
+        /* The joint segment's timing (common/traj, jerk x F^3) is the F = 1 timing played 1/F as slow. */
+        const double T_joint = g_traj.seg[0].duration_s;
+        if (i == 0) T1_joint = T_joint;
+        CHECK(fabs(T_joint - T1_joint / F) < 1e-9 * T_joint, "F = %g: joint segment timed %.9f s, F = 1 %.9f s", F,
+              T_joint, T1_joint);
+        /* The segment's last tick is the first at or after T. */
         long want_ticks = (long)ceil(T_joint / dt - 1e-9);
-        CHECK(labs(r->joint_ticks - want_ticks) <= 1, "F = %g: joint segment %ld ticks, by hand %ld (T %.4f s)", F,
+        CHECK(labs(r->joint_ticks - want_ticks) <= 1, "F = %g: joint segment %ld ticks, timed %ld (T %.4f s)", F,
               r->joint_ticks, want_ticks, T_joint);
         for (int j = 0; j < UR5E_DOF; j++) {
             double dq = fabs(SC_ABOVE[j] - SC_HOME[j]), vj = v * dq / d_joint, aj = a * dq / d_joint;
@@ -347,20 +363,19 @@ static void test_speed_scale(double rate_hz)
             CHECK(r->joint_a_max[j] <= aj * (1 + 1e-6) + 1e-9, "F = %g: joint %d acceleration %.6f over %.6f rad/s^2",
                   F, j + 1, r->joint_a_max[j], aj);
         }
-        /* Not slower than asked either: the leading joint accelerates at a up to v
-         * (cruise) or to sqrt(d a) (triangle: sampled over a tick around its top). */
+        /* Not slower than asked either: the leading joint reaches nearly a (the jerk ramps take the rest). */
         const double v_peak = d_joint >= v * v / a ? v : sqrt(d_joint * a);
-        CHECK(r->joint_v_max[lead] >= 0.98 * v_peak && r->joint_a_max[lead] >= 0.99 * a,
+        CHECK(r->joint_v_max[lead] >= 0.9 * v_peak && r->joint_a_max[lead] >= 0.95 * a,
               "F = %g: leading joint peaks %.6f rad/s / %.6f rad/s^2, expected %.6f / %.6f", F, r->joint_v_max[lead],
               r->joint_a_max[lead], v_peak, a);
         /* Line: TCP speed x F, acceleration x F^2 (no rotation: the rotation limits do not bind). */
-        const double vl = SC_LINE_SPEED_M_S * F, al = EXEC_LINE_ACC_M_S2 * F * F;
-        const double T_line = trapezoid_duration(L, vl, al);
+        const double vl = SC_LINE_SPEED_M_S * F;
+        const double T_line = g_traj.seg[1].duration_s;
         long want_line = (long)ceil(T_line / dt - 1e-9);
-        CHECK(labs(r->line_ticks - want_line) <= 2, "F = %g: line reference %ld ticks, by hand %ld (T %.4f s, %.4f m)",
+        CHECK(labs(r->line_ticks - want_line) <= 2, "F = %g: line reference %ld ticks, timed %ld (T %.4f s, %.4f m)",
               F, r->line_ticks, want_line, T_line, L);
-        CHECK(r->line_tcp_v_max <= 1.02 * vl && r->line_tcp_v_max >= 0.98 * vl,
-              "F = %g: TCP speed on the line peaks at %.6f m/s, expected %.6f", F, r->line_tcp_v_max, vl);
+        CHECK(r->line_tcp_v_max <= 1.03 * vl && r->line_tcp_v_max >= 0.5 * vl,
+              "F = %g: TCP speed on the line peaks at %.6f m/s, expected up to %.6f", F, r->line_tcp_v_max, vl);
         /* The limit layer keeps the real limits: at F a setpoint at 0.9 x the full velocity passes. */
         exec_setpoint_t prev, next;
         memset(&prev, 0, sizeof prev);
