@@ -119,6 +119,13 @@ static void enter_segment(exec_core_t *c, const exec_feedback_t *fb)
         break;
     }
     case WPF_SEG_GRIP:
+        /* Overlap with the next motion only when that is a joint transit and
+         * the hand is clear (after a retreat line, or at the start) with
+         * nothing held: the fingers never close or open near a piece. */
+        c->grip_overlap = c->seg + 1 < c->plan->num_segments &&
+                          c->plan->segments[c->seg + 1].kind == WPF_SEG_JOINT && c->held_piece == 0 &&
+                          (c->seg == 0 || c->plan->segments[c->seg - 1].kind == WPF_SEG_LINE ||
+                           c->plan->segments[c->seg - 1].kind == WPF_SEG_JOINT);
         c->sp.grip_width_m = s->width_m;
         c->sp.grip_rotation_rad = s->rotation_rad;
         c->sp.grip_force_n = EXEC_GRIP_FORCE_N;
@@ -287,10 +294,24 @@ static step_result_t step_line(exec_core_t *c, const exec_feedback_t *fb, exec_s
     return STEP_CONTINUE;
 }
 
+/* The grip commanded (or overlapped) is reached or stalled; STEP_FAULT on a gripper fault or the timeout. */
+static step_result_t grip_wait(exec_core_t *c, const exec_feedback_t *fb, const wpf_segment_t *seg);
+
 static step_result_t step_grip(exec_core_t *c, const exec_feedback_t *fb, exec_setpoint_t *sp)
 {
     const wpf_segment_t *seg = &c->plan->segments[c->seg];
+    if (c->grip_overlap && c->fsm.state == FSM_RUNNING) {
+        /* Commanded; the joint transit starts now, the wait is before the next line, grip or event. */
+        c->grip_pending = 1;
+        c->grip_pending_seg = c->seg;
+        return STEP_DONE_NO_OUTPUT;
+    }
     memcpy(sp->q_rad, c->sp.q_rad, sizeof sp->q_rad);   /* the arm holds still */
+    return grip_wait(c, fb, seg);
+}
+
+static step_result_t grip_wait(exec_core_t *c, const exec_feedback_t *fb, const wpf_segment_t *seg)
+{
     c->grip_ticks++;
     if (fb->grip_status & UR5E_CAN_GRIP_STATUS_FAULT) {
         exec_core_fault(c, EXEC_FAULT_GRIP, 0, UR5E_CAN_NODE_GRIPPER,
@@ -333,6 +354,15 @@ static void run_plan(exec_core_t *c, const exec_feedback_t *fb, exec_setpoint_t 
 {
     int produced = 0;
     for (int k = 0; k < EXEC_MAX_SEGMENT_STEPS_PER_TICK && !produced; k++) {
+        if (c->grip_pending && (c->seg >= c->plan->num_segments || c->plan->segments[c->seg].kind != WPF_SEG_JOINT)) {
+            /* An overlapped grip must be reached before anything near a piece. */
+            memcpy(sp->q_rad, c->sp.q_rad, sizeof sp->q_rad);
+            step_result_t g = grip_wait(c, fb, &c->plan->segments[c->grip_pending_seg]);
+            if (g == STEP_FAULT) return;
+            produced = 1;
+            if (g == STEP_DONE) c->grip_pending = 0;
+            break;
+        }
         if (c->seg >= c->plan->num_segments) break;
         if (!c->seg_entered) {
             enter_segment(c, fb);
@@ -361,7 +391,8 @@ static void run_plan(exec_core_t *c, const exec_feedback_t *fb, exec_setpoint_t 
         /* Between segments (or paused at a segment boundary): stay. */
         memcpy(sp->q_rad, c->sp.q_rad, sizeof sp->q_rad);
     }
-    if (c->seg >= c->plan->num_segments && c->fsm.state == FSM_RUNNING) (void)fsm_event(&c->fsm, FSM_EV_FINISHED);
+    if (c->seg >= c->plan->num_segments && !c->grip_pending && c->fsm.state == FSM_RUNNING)
+        (void)fsm_event(&c->fsm, FSM_EV_FINISHED);
 }
 
 int exec_limit_layer(const exec_limits_t *lim, const exec_setpoint_t *prev, const exec_setpoint_t *sp,

@@ -118,6 +118,9 @@ typedef struct {
     double brake_a0[UR5E_DOF];
     double settle_t;              /* line: time spent settling [s] */
     long grip_ticks;              /* grip: ticks since the command */
+    int grip_overlap;             /* grip: this one runs during the next joint transit */
+    int grip_pending;             /* an overlapped grip not yet reached */
+    int grip_pending_seg;         /* its segment */
     uint16_t grip_counter;        /* grip: SYNC counter of the first grip setpoint */
     uint16_t counter;             /* SYNC counter of this tick's setpoints (set by the caller) */
     char held_piece;              /* piece held according to the events, 0 = none */

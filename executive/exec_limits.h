@@ -30,7 +30,7 @@
 #define EXEC_LINE_SETTLE_QD_RAD_S 2e-3   /* [rad/s] */
 #define EXEC_LINE_SETTLE_MAX_S   1.0     /* longest settling before giving up [s] */
 /* Lines: |dq/ds| s' (s'', s''') within this fraction of the planned joint limits; the rest is the curvature's [1]. */
-#define EXEC_LINE_JOINT_LIMIT_FRACTION 0.5
+#define EXEC_LINE_JOINT_LIMIT_FRACTION 0.7
 /* Line end: the settled arm's residual velocity is braked to exact rest over this (jerk-limited) [s]. */
 #define EXEC_LINE_BRAKE_S        0.08
 /* Tracking-error bound on line segments (commanded reference vs measured TCP). */

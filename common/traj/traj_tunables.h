@@ -15,8 +15,8 @@
 
 /* Lines: transit part (TCP) [m/s], [m/s^2], [m/s^3]. */
 #define TC_LINE_TRANSIT_M_S       0.3
-#define TC_LINE_ACC_M_S2          2.5
-#define TC_LINE_JERK_M_S3         40.0
+#define TC_LINE_ACC_M_S2          4.0
+#define TC_LINE_JERK_M_S3         80.0
 /* Lines: orientation change [rad/s], [rad/s^2], [rad/s^3]. */
 #define TC_LINE_ROT_VEL_RAD_S     1.5
 #define TC_LINE_ROT_ACC_RAD_S2    3.0
