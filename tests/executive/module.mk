@@ -2,7 +2,7 @@
 # state machine, core ticks (limits, pause/resume, faults, recorder), the
 # supervision rules (heartbeats, feedback, start-up, EMCY), and zero
 # heap allocations in the loop (malloc interposed in that test program).
-EXEC_TEST_NAMES := test_traj test_jctrl test_fsm test_core test_noheap test_lcm_io test_verify test_supervise
+EXEC_TEST_NAMES := test_traj test_stream_plan test_jctrl test_fsm test_core test_noheap test_lcm_io test_verify test_supervise
 EXEC_TEST_BINS  := $(patsubst %,$(BUILD)/tests/executive/%,$(EXEC_TEST_NAMES))
 
 $(call objs,$(patsubst %,tests/executive/%.c,$(EXEC_TEST_NAMES))): EXTRA_CPPFLAGS := -Iexecutive

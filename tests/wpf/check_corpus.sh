@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `executive --check` over the plan corpus:
-#  - every tests/wpf/good/*.wpf: exit 0 and one summary line on stdout;
+#  - every tests/wpf/good/*.wpf: exit 0 and on stdout the summary line and
+#    the "predicted robot time: X s ..." line;
 #  - every tests/wpf/bad/*.wpf: exit 2 and exactly one stderr line
 #    "FILE:LINE:COL: why" whose LINE:COL and the start of why match the
 #    file's first line "# expect: LINE:COL: why-prefix" (expected values
@@ -18,7 +19,8 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 for f in tests/wpf/good/*.wpf; do
   "$exe" --check "$f" >"$tmp/out" 2>"$tmp/err"; rc=$?
   n=$(wc -l <"$tmp/out")
-  if [ $rc -eq 0 ] && [ "$n" -eq 1 ] && grep -q "^$f: valid: " "$tmp/out" && [ ! -s "$tmp/err" ]; then
+  if [ $rc -eq 0 ] && [ "$n" -eq 2 ] && grep -q "^$f: valid: " "$tmp/out" &&
+     grep -Eq "^predicted robot time: [0-9.]+ s " "$tmp/out" && [ ! -s "$tmp/err" ]; then
     ok "check good $f"
   else
     bad "check good $f" "rc=$rc stdout='$(head -c 300 "$tmp/out")' stderr='$(head -c 300 "$tmp/err")'"
