@@ -97,8 +97,9 @@ void traj_joint_limits(const traj_plan_t *tp, tc_limits_t *lim);
 /* (Re)build the pieces of joint segment i of the plan from q_start (at load:
  * the planned start; at run time: the commanded position). Returns 0 or -1. */
 int traj_joint_pieces(traj_plan_t *tp, const wpf_plan_t *plan, int i, const double q_start[UR5E_DOF]);
-/* Contact zones of line segment i, inferred from its neighbours: the end when
- * a closing grip, a pick or a place follows; the start after a pick, a place
+/* Contact zones of line segment i: the plan's `contact` line, or without one
+ * (v1 plans from before it) inferred from its neighbours: the end when a
+ * closing grip, a pick or a place follows; the start after a pick, a place
  * or a grip. */
 void traj_line_zones(const wpf_plan_t *plan, int i, int *zone_start, int *zone_end);
 /* Build the pieces of line segment i: length [m], rotation [rad], the

@@ -42,6 +42,12 @@ int traj_joint_pieces(traj_plan_t *tp, const wpf_plan_t *plan, int i, const doub
 
 void traj_line_zones(const wpf_plan_t *plan, int i, int *zone_start, int *zone_end)
 {
+    const int given = plan->segments[i].contact;
+    if (given != WPF_CONTACT_UNSET) {   /* the planner said which end is near a piece */
+        *zone_start = (given & WPF_CONTACT_START) != 0;
+        *zone_end = (given & WPF_CONTACT_END) != 0;
+        return;
+    }
     /* The commanded opening before segment i+1: the last grip at or before i. */
     double w_before = -1.0;
     for (int k = i; k >= 0 && w_before < 0.0; k--)

@@ -37,6 +37,12 @@ extern "C" {
 #define WPF_FK_TOL_M    1e-6   /* position [m] */
 #define WPF_FK_TOL_RAD  1e-6   /* orientation [rad] */
 
+/* Which end of a line segment touches (or just left) a piece: `contact start|end|both|none`. */
+#define WPF_CONTACT_NONE   0
+#define WPF_CONTACT_START  1   /* the first mm after a pick or release: slow */
+#define WPF_CONTACT_END    2   /* the last mm before contact: slow */
+#define WPF_CONTACT_UNSET  -1  /* no `contact` line: the executive infers it from the neighbours */
+
 typedef enum {
     WPF_SEG_JOINT = 0,   /* joint-space path through waypoints */
     WPF_SEG_LINE,        /* straight TCP line tracked by the Jacobian controller */
@@ -65,6 +71,8 @@ typedef struct {
     double to_q_wxyz[4];      /* target TCP orientation, unit quaternion w x y z */
     double q_target_rad[UR5E_DOF];  /* configuration the planner expects at the target [rad] */
     int to_line;              /* source line of `to` */
+    int contact;              /* WPF_CONTACT_* bits of the optional `contact` line; WPF_CONTACT_UNSET when absent */
+    int contact_line;         /* its source line, 0 when absent */
     int q_line;               /* source line of the segment's `q` */
     /* WPF_SEG_GRIP */
     double width_m;           /* finger opening [m] */

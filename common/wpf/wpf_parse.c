@@ -169,10 +169,12 @@ static int kw_line(parser_t *ps, const keyword_t *k, const token_t *tok, int nto
                     WPF_LINE_SPEED_MAX_M_S);
     if ((rc = new_segment(ps, &tok[0], WPF_SEG_LINE, &s)) != WPF_OK) return rc;
     s->speed_m_s = v;
+    s->contact = WPF_CONTACT_UNSET;
     ps->block = BLOCK_LINE;
     ps->block_line = ps->lineno;
     ps->line_has_to = 0;
     ps->line_has_q = 0;
+    ps->line_has_contact = 0;
     return WPF_OK;
 }
 
@@ -323,6 +325,29 @@ static int blk_to(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok
     return WPF_OK;
 }
 
+static int blk_contact(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
+{
+    wpf_segment_t *s = &ps->plan->segments[ps->plan->num_segments - 1];
+    char shown[40];
+    (void)k; (void)ntok; (void)line_len;
+    if (ps->line_has_contact)
+        return wpfp_fail(ps, ps->lineno, tok[0].col,
+                    "a line segment takes at most one 'contact' (segment opened at line %d)", ps->block_line);
+    if (ps->line_has_q)
+        return wpfp_fail(ps, ps->lineno, tok[0].col,
+                    "expected 'end': 'contact' comes before 'q' (segment opened at line %d)", ps->block_line);
+    if (wpfp_tok_is(&tok[1], "start")) s->contact = WPF_CONTACT_START;
+    else if (wpfp_tok_is(&tok[1], "end")) s->contact = WPF_CONTACT_END;
+    else if (wpfp_tok_is(&tok[1], "both")) s->contact = WPF_CONTACT_START | WPF_CONTACT_END;
+    else if (wpfp_tok_is(&tok[1], "none")) s->contact = WPF_CONTACT_NONE;
+    else
+        return wpfp_fail(ps, ps->lineno, tok[1].col, "expected start, end, both or none after 'contact', got '%s'",
+                    wpfp_tok_str(&tok[1], shown, sizeof shown));
+    ps->line_has_contact = 1;
+    s->contact_line = ps->lineno;
+    return WPF_OK;
+}
+
 #define IN_JOINT (1u << BLOCK_JOINT)
 #define IN_LINE  (1u << BLOCK_LINE)
 
@@ -330,6 +355,7 @@ static const keyword_t block_keywords[] = {
     {"end", IN_JOINT | IN_LINE, 0, "end", -1, NULL, blk_end},
     {"q", IN_JOINT | IN_LINE, UR5E_DOF, "q j1 j2 j3 j4 j5 j6", -1, NULL, blk_q},
     {"to", IN_LINE, 7, "to x y z qw qx qy qz", -1, blk_to_once, blk_to},
+    {"contact", IN_LINE, 1, "contact start|end|both|none", -1, NULL, blk_contact},
 };
 
 static const keyword_t top_keywords[] = {
@@ -346,6 +372,7 @@ static const keyword_t top_keywords[] = {
     {"end", 0, KW_HANDLER_COUNTS, NULL, -1, NULL, kw_end_outside},
     {"q", 0, KW_HANDLER_COUNTS, NULL, -1, NULL, kw_block_line_outside},
     {"to", 0, KW_HANDLER_COUNTS, NULL, -1, NULL, kw_block_line_outside},
+    {"contact", 0, KW_HANDLER_COUNTS, NULL, -1, NULL, kw_block_line_outside},
 };
 
 #define KW_NOT_FOUND 1   /* dispatch(): no entry for this keyword (here) */
@@ -393,7 +420,7 @@ static int handle_line_tokens(parser_t *ps, const token_t *tok, int ntok, int li
                       ntok, line_len);
         if (rc != KW_NOT_FOUND) return rc;
         return wpfp_fail(ps, ps->lineno, kw->col, "expected %s inside the %s segment opened at line %d, got '%s'",
-                    ps->block == BLOCK_JOINT ? "'q' or 'end'" : "'to', 'q' or 'end'",
+                    ps->block == BLOCK_JOINT ? "'q' or 'end'" : "'to', 'q', 'contact' or 'end'",
                     ps->block == BLOCK_JOINT ? "joint" : "line", ps->block_line,
                     wpfp_tok_str(kw, shown, sizeof shown));
     }

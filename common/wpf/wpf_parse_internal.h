@@ -30,7 +30,7 @@ typedef struct {
     int header_line[HDR_COUNT];   /* line of each header line, 0 = not seen yet */
     block_t block;         /* segment block currently open */
     int block_line;        /* line of the open block's keyword */
-    int line_has_to, line_has_q;
+    int line_has_to, line_has_q, line_has_contact;
     char held_piece;       /* piece held according to the events so far, 0 = none */
     int held_line;         /* line of the pick event that took it */
 } parser_t;

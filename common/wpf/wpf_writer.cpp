@@ -179,6 +179,12 @@ std::string format_plan(const Plan &plan)
                 throw std::invalid_argument("wpf writer: line segment needs exactly one q");
             out += "line";
             num(out, s.speed_m_s, "line speed");
+            if (s.contact != Segment::kContactUnset) {
+                static const char *const words[4] = {"none", "start", "end", "both"};
+                if (s.contact < 0 || s.contact > 3) throw std::invalid_argument("wpf writer: line contact out of range");
+                out += "\ncontact ";
+                out += words[s.contact];
+            }
             out += "\nto";
             pose(out, s.to);
             out += "\nq";

@@ -24,6 +24,8 @@ struct Segment {
     enum Kind { Joint, Line, Grip, Pick, Place } kind = Joint;
     std::vector<Joints> q;        // Joint: one or more waypoints; Line: exactly one (expected q at target)
     double speed_m_s = 0.0;       // Line: TCP speed [m/s]
+    static constexpr int kContactUnset = -1;
+    int contact = kContactUnset;  // Line: WPF_CONTACT_* bits (start 1, end 2), or unset: no `contact` line
     Eigen::Isometry3d to = Eigen::Isometry3d::Identity();     // Line: target TCP pose, base frame
     double width_m = 0.0;         // Grip: opening [m]
     double rotation_rad = 0.0;    // Grip: pad rotation [rad]

@@ -23,6 +23,7 @@ struct Step {
     std::vector<Q> q;
     Eigen::Isometry3d to = Eigen::Isometry3d::Identity();  // Line: target TCP pose (world)
     double speed_m_s = 0.0;     // Line: TCP speed [m/s]
+    int contact = 0;            // Line: which end is near a piece (WPF_CONTACT_START 1 / END 2 bits)
     double width_m = 0.0;       // Grip: opening [m]
     double rotation_rad = 0.0;  // Grip: pad rotation [rad]
     char piece = '?';           // Pick / Place

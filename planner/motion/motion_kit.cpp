@@ -1,4 +1,6 @@
 #include "motion_kit.hpp"
+
+#include "wpf/wpf.h"
 #include "profile.hpp"
 
 #include <algorithm>
@@ -404,8 +406,9 @@ static Step joint_step(const std::vector<Q> &q, const Moment &m, const char *wha
 }
 
 static Step line_step(const std::vector<Q> &q, const Eigen::Isometry3d &to, double v, const Moment &m,
-                      const char *what) {
+                      const char *what, int contact) {
     Step st;
+    st.contact = contact;
     st.kind = Step::Line;
     st.q = q;
     st.to = to;
@@ -468,20 +471,21 @@ void MotionKit::emit_stage(const StagePlan &sp, std::vector<Step> &out) const {
     out.push_back(grip_step(wo, 0.0, "open"));
     if (!sp.to_pick.empty()) out.push_back(joint_step(sp.to_pick, reach(s, fg), "to pick"));
     if (!sp.to_pre.empty())
-        out.push_back(line_step(sp.to_pre, pregrasp_pose(s, fg), p_.speed_free_m_s, reach(s, fg), "to pre-grasp"));
-    out.push_back(line_step(sp.to_grasp, g.T_world_tcp_pick, p_.speed_approach_m_s, reach(s, fg), "to grasp"));
+        out.push_back(line_step(sp.to_pre, pregrasp_pose(s, fg), p_.speed_free_m_s, reach(s, fg), "to pre-grasp", WPF_CONTACT_NONE));
+    out.push_back(line_step(sp.to_grasp, g.T_world_tcp_pick, p_.speed_approach_m_s, reach(s, fg), "to grasp", WPF_CONTACT_END));
     const double w_cmd = std::max(0.0, wc - kGripSqueeze_m);   // collision models keep wc
     out.push_back(grip_step(w_cmd, 0.0, "close"));
     out.push_back(event_step(Step::Pick, st.piece, st.k_from));
-    out.push_back(line_step(sp.lift, sp.T_lift, p_.speed_approach_m_s, carry(s, fg, 0.0), "lift"));
+    out.push_back(line_step(sp.lift, sp.T_lift, p_.speed_approach_m_s, carry(s, fg, 0.0), "lift", WPF_CONTACT_START));
     if (r != 0.0) out.push_back(grip_step(w_cmd, r, "turn pads"));
     if (!sp.to_place.empty()) out.push_back(joint_step(sp.to_place, carry(s, fg, r), "to place"));
-    out.push_back(line_step(sp.insertion, sp.T_insert, p_.speed_approach_m_s, carry(s, fg, r), "insert"));
+    out.push_back(line_step(sp.insertion, sp.T_insert, p_.speed_approach_m_s, carry(s, fg, r), "insert",
+                            sp.lower.empty() ? WPF_CONTACT_END : WPF_CONTACT_NONE));
     if (!sp.lower.empty())
-        out.push_back(line_step(sp.lower, g.T_world_tcp_place, p_.speed_approach_m_s, carry(s, fg, r), "lower"));
+        out.push_back(line_step(sp.lower, g.T_world_tcp_place, p_.speed_approach_m_s, carry(s, fg, r), "lower", WPF_CONTACT_END));
     out.push_back(event_step(Step::Place, st.piece, st.k_to));
     out.push_back(grip_step(wo, r, "release"));
-    out.push_back(line_step(sp.retreat, sp.T_retreat, p_.speed_approach_m_s, leave(s, fg, r), "retreat"));
+    out.push_back(line_step(sp.retreat, sp.T_retreat, p_.speed_approach_m_s, leave(s, fg, r), "retreat", WPF_CONTACT_START));
     if (r != 0.0) out.push_back(grip_step(wo, 0.0, "pads back"));
 }
 

@@ -29,6 +29,7 @@ wpf::Plan make_plan(const scene::Scene &sc, const AssemblyTask &task, const Arm 
             sg.kind = wpf::Segment::Line;
             sg.q.push_back(st.q.back());
             sg.speed_m_s = st.speed_m_s;
+            sg.contact = st.contact;
             sg.to = arm.to_base(st.to);
             break;
         case Step::Grip:

@@ -44,6 +44,10 @@ def main():
     L[i] = L[i].replace("grip", "gripp", 1)
     cases["unknown_keyword"] = (L, i + 1, 1)
 
+    L = list(lines); i = first("line")            # a line's contact end that is no word of the format
+    L.insert(i + 1, "contact sideways")
+    cases["contact"] = (L, i + 2, token_col(L[i + 1], 1))
+
     for name, (L, line, col) in cases.items():
         open("%s/%s.wpf" % (out, name), "w").write("\n".join(L) + "\n")
         open("%s/%s.where" % (out, name), "w").write("%d %d\n" % (line, col))

@@ -45,7 +45,7 @@ else nok "fault plan passes executive --check" "$(tail -n 2 "$work/check.log")";
 # (the case "baseline", the plan without a fault, is left out by default: the
 # tolerated cases end in DONE as well)
 cases=${FAULTS_CASES:-"kill_sim stall drop30 badframes dupreorder flood obstacle obstacle_joint estop term_exec
-  gw_seed bad_out_of_limit bad_nan bad_truncated bad_wrong_robot bad_unknown_keyword"}
+  gw_seed bad_out_of_limit bad_nan bad_truncated bad_wrong_robot bad_unknown_keyword bad_contact"}
 t0=$(date +%s)
 # shellcheck disable=SC2086
 VM_SMP=${VM_SMP:-2} VM_MEM=${VM_MEM:-1024} tools/vm/run.sh --timeout "${FAULTS_TIMEOUT:-900}" --env BUILD="$B" -- \
