@@ -5,6 +5,7 @@
 #define EXEC_LIMITS_H
 
 #include "kin/ur5e_kin.h"
+#include "traj/traj_tunables.h"
 
 /* Loop rate. */
 #define EXEC_RATE_DEFAULT_HZ   500.0     /* [Hz] */
@@ -12,7 +13,7 @@
 #define EXEC_RATE_MAX_HZ       1000.0    /* [Hz] */
 
 /* Planned motion uses this fraction of the joint limits; the limit layer checks the full ones [1]. */
-#define EXEC_PLAN_LIMIT_FRACTION 0.9
+#define EXEC_PLAN_LIMIT_FRACTION TC_PLAN_LIMIT_FRACTION   /* common/traj/traj_tunables.h */
 /* Relative tolerance of the limit layer's velocity / acceleration checks (double-precision setpoints) [1]. */
 #define EXEC_LIMIT_CHECK_REL_TOL 1e-9
 /* ... of its jerk check: third differences amplify the rounding of q by 1/dt^3 [1]. */

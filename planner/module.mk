@@ -9,7 +9,7 @@ PLANNER_BIN         := $(BIN)/planner
 $(call objs,$(PLANNER_MAIN_SRCS)): EXTRA_CXXFLAGS := $(call pc_cflags,ompl eigen3 ccd yaml-cpp)
 $(call objs,$(PLANNER_MAIN_SRCS)): EXTRA_CPPFLAGS := -Iplanner
 
-$(PLANNER_BIN): $(call objs,$(PLANNER_MAIN_SRCS)) $(LIB_PLANMOTION) $(LIB_PLANTASK) $(LIB_WPFW) $(LIB_SCENE) $(LIB_KIN) $(LIB_IO)
+$(PLANNER_BIN): $(call objs,$(PLANNER_MAIN_SRCS)) $(LIB_PLANMOTION) $(LIB_TRAJ) $(LIB_PLANTASK) $(LIB_WPFW) $(LIB_SCENE) $(LIB_KIN) $(LIB_IO)
 	@mkdir -p $(dir $@)
 	$(CXX) $(LDSAN) -o $@ $^ $(call pc_libs,ompl ccd yaml-cpp) -lm
 

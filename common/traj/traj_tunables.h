@@ -4,6 +4,8 @@
 #ifndef TRAJ_TUNABLES_H
 #define TRAJ_TUNABLES_H
 
+/* Planned motion uses this fraction of the joint limits (executive and planner) [1]. */
+#define TC_PLAN_LIMIT_FRACTION    0.9
 /* Joint paths: largest deviation of a blend from the planned polyline, every joint [rad]. */
 #define TC_BLEND_DEV_RAD          0.02
 /* Segment durations grow by this factor per pass where a constraint fails [1]. */

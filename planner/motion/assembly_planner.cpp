@@ -447,6 +447,7 @@ ob::PlannerStatus AssemblyPlanner::solve(const ob::PlannerTerminationCondition &
     for (const StagePlan &sp : plans) kit_.emit_stage(sp, steps_);
     if (!home_path.empty())
         kit_.emit_home(plans.empty() ? home : plans.back().retreat.back(), home_path, fin, rng_, steps_);
+    kit_.check_blends(home, steps_);
 
     // The whole motion as an OMPL path (joint waypoints and line steps).
     auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);

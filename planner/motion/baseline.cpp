@@ -283,6 +283,7 @@ bool BaselinePlanner::solve(const Q &home, const ob::PlannerTerminationCondition
         kit_.emit_stage(sp, steps_);
     }
     if (!home_path.empty()) kit_.emit_home(cur, home_path, fin, rng_, steps_);
+    kit_.check_blends(home, steps_);
     return true;
 }
 

@@ -9,7 +9,7 @@
 #include "moment.hpp"
 #include "motion.hpp"
 #include "task/task.hpp"
-#include "traj/traj_tunables.h"
+#include "traj/traj_core.h"
 
 #include <ompl/util/RandomNumbers.h>
 
@@ -157,6 +157,11 @@ public:
 
     // The step sequence of a planned stage (see StagePlan), appended to out.
     void emit_stage(const StagePlan &sp, std::vector<Step> &out) const;
+    // The blended joint paths the executive will run (common/traj), checked
+    // against each step's scene; a colliding blend becomes a stop (the step
+    // is split there). home: where the steps start (blend_check.cpp).
+    void check_blends(const Q &home, std::vector<Step> &steps);
+    int blend_hit(const std::vector<std::array<double, TC_MAX_DOF>> &wp, const Moment &m);
     // The joint step back home: from, then home_path (not empty), shortcut
     // against fin, appended to out.
     void emit_home(const Q &from, const std::vector<Q> &home_path, const Moment &fin, ompl::RNG &rng,

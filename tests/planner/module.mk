@@ -5,7 +5,7 @@ PL_TEST_DIR := $(BIN)/tests/planner
 $(call objs,tests/planner/test_motion.cpp): EXTRA_CXXFLAGS := $(call pc_cflags,ompl eigen3 ccd yaml-cpp)
 $(call objs,tests/planner/test_motion.cpp): EXTRA_CPPFLAGS := -Iplanner -Itests
 
-$(PL_TEST_DIR)/test_motion: $(call objs,tests/planner/test_motion.cpp) $(LIB_PLANMOTION) $(LIB_PLANTASK) $(LIB_SCENE) $(LIB_KIN)
+$(PL_TEST_DIR)/test_motion: $(call objs,tests/planner/test_motion.cpp) $(LIB_PLANMOTION) $(LIB_TRAJ) $(LIB_PLANTASK) $(LIB_SCENE) $(LIB_KIN)
 	@mkdir -p $(dir $@)
 	$(CXX) $(LDSAN) -o $@ $^ $(call pc_libs,ompl ccd yaml-cpp) -lm
 
