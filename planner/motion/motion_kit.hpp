@@ -9,6 +9,7 @@
 #include "moment.hpp"
 #include "motion.hpp"
 #include "task/task.hpp"
+#include "traj/traj_core.h"
 
 #include <ompl/util/RandomNumbers.h>
 
@@ -35,8 +36,10 @@ struct MotionParams {
     double pregrasp_distance = 0.06;  // pre-grasp offset along -TCP z [m] (task layer's value)
     double lift_m = 0.04;             // straight lift after the pick, world +z [m]
     double retreat_m = 0.06;          // straight retreat after the release, along -TCP z [m]
-    double speed_approach_m_s = 0.05; // line speed near pieces [m/s]
-    double speed_free_m_s = 0.10;     // line speed for the longer approach to the pre-grasp [m/s]
+    // Line speeds are the transit speed (common/traj): the executive slows the
+    // contact ends (TC_CONTACT_ZONE_M at TC_CONTACT_ZONE_M_S) itself.
+    double speed_approach_m_s = TC_LINE_TRANSIT_M_S; // line speed near pieces [m/s]
+    double speed_free_m_s = TC_LINE_TRANSIT_M_S;     // line speed for the longer approach to the pre-grasp [m/s]
     int shortcut_iters = 40;          // random shortcut attempts per joint path
     bool shortcut = true;
     bool return_home = true;          // end the plan with a joint path back to home
@@ -154,6 +157,11 @@ public:
 
     // The step sequence of a planned stage (see StagePlan), appended to out.
     void emit_stage(const StagePlan &sp, std::vector<Step> &out) const;
+    // The blended joint paths the executive will run (common/traj), checked
+    // against each step's scene; a colliding blend becomes a stop (the step
+    // is split there). home: where the steps start (blend_check.cpp).
+    void check_blends(const Q &home, std::vector<Step> &steps);
+    int blend_hit(const std::vector<std::array<double, TC_MAX_DOF>> &wp, const Moment &m);
     // The joint step back home: from, then home_path (not empty), shortcut
     // against fin, appended to out.
     void emit_home(const Q &from, const std::vector<Q> &home_path, const Moment &fin, ompl::RNG &rng,
