@@ -45,6 +45,7 @@ namespace {
 constexpr int kExitOk = 0;
 constexpr int kExitBadInput = 2;
 constexpr int kExitNoPlan = 3;
+constexpr int kExitImpossible = 4;  // the task layer proved that no plan exists
 
 void usage(FILE *f) {
     std::fprintf(f,
@@ -410,6 +411,13 @@ int make_task(const scene::Scene &sc, const plan::TaskOptions &topt, plan::Assem
     }
     try {
         task = plan::build_task(sc, topt);
+    } catch (const plan::TaskImpossible &e) {
+        // One line starting "impossible:" (scripts grep it), then what the proof covers.
+        std::fprintf(stderr, "impossible: %s\n", e.what());
+        std::fprintf(stderr, "planner: the proof covers every assembly order that keeps each piece supported, every "
+                             "grasp of the task layer's grasp set with pad rotations 0 and +-90 deg, and re-grasps "
+                             "through any stable pose on a bare table (planner/README.md)\n");
+        return kExitImpossible;
     } catch (const plan::TaskError &e) {
         std::fprintf(stderr, "planner: no plan: %s\n", e.what());
         return kExitNoPlan;
@@ -451,6 +459,7 @@ int main(int argc, char **argv) {
     plan::AssemblyTask task;
     if (const int rc = make_task(sc, topt, task); rc >= 0) return rc;
     const double t_task = elapsed();
+    if (!task.sequence_note.empty()) std::fprintf(stderr, "planner: sequence: %s\n", task.sequence_note.c_str());
     if (!o.dump_path.empty() && !dump_task(o.dump_path, sc, topt, task)) return kExitBadInput;
     if (o.out_path.empty()) return kExitOk;  // --dump-task alone
 

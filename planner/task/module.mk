@@ -3,7 +3,7 @@
 #   $(LIB_PLANTASK) $(LIB_SCENE) $(LIB_KIN) $(call pc_libs,ccd yaml-cpp)
 PLANNER_TASK_SRCS := planner/task/collision.cpp planner/task/robot_model.cpp planner/task/task_grasps.cpp \
                      planner/task/task.cpp planner/task/task_reach.cpp \
-                     planner/task/task_regrasp.cpp planner/task/task_sequence.cpp \
+                     planner/task/task_regrasp.cpp planner/task/task_sequence.cpp planner/task/task_certify.cpp \
                      planner/task/task_json.cpp
 LIB_PLANTASK      := $(LIBDIR)/libplantask.a
 

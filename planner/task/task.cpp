@@ -33,7 +33,8 @@ AssemblyTask Builder::run()
 {
     AssemblyTask task;
     std::vector<int> order;
-    if (!sc_.sequence.empty()) {
+    const bool given = !sc_.sequence.empty();
+    if (given) {
         for (char c : sc_.sequence)
             for (int i = 0; i < n_; i++)
                 if (sc_.pieces[i].piece == c) order.push_back(i);
@@ -44,8 +45,41 @@ AssemblyTask Builder::run()
         task.sequence_source = "chosen";
     }
     uint32_t placed = 0;
-    for (int i : order) {
-        task.pieces.push_back(plan_piece(i, placed));
+    for (size_t k = 0; k < order.size(); k++) {
+        const int i = order[k];
+        try {
+            task.pieces.push_back(plan_piece(i, placed));
+        } catch (const TaskError &e) {
+            if (given) {
+                const std::string why = blocked(i, placed);
+                if (why.empty()) throw;
+                throw TaskImpossible("piece " + piece_label(i) + ", in the scene's sequence after " +
+                                     set_name(placed) + ": " + why);
+            }
+            // The first choice failed: search every supported order (the
+            // pieces planned so far are memoised for it).
+            uint32_t m = 0;
+            for (size_t j = 0; j < k; j++) {
+                PieceResult r;
+                r.status = PieceResult::Planned;
+                r.pt = task.pieces[j];
+                results_.emplace(std::make_pair(order[j], m), std::move(r));
+                m |= 1u << order[j];
+            }
+            PieceResult r;
+            r.why = blocked(i, placed);
+            r.status = r.why.empty() ? PieceResult::NotFound : PieceResult::Impossible;
+            if (r.why.empty()) r.why = e.what();
+            results_.emplace(std::make_pair(i, placed), std::move(r));
+            task.pieces = search_orders(order, (int)k);
+            std::string first, found;
+            for (int j : order) first += sc_.pieces[j].piece;
+            for (const PieceTask &p : task.pieces) found += p.piece;
+            task.sequence_note = "the first choice " + first + " failed at piece " + sc_.pieces[i].piece + " after " +
+                                 set_name(placed) + " (" + results_.at(std::make_pair(i, placed)).why + "); " +
+                                 std::to_string(sets_tried_) + " placed sets searched, order " + found;
+            return task;
+        }
         placed |= 1u << i;
     }
     return task;

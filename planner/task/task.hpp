@@ -70,6 +70,8 @@ struct PieceTask {
 struct AssemblyTask {
     std::vector<PieceTask> pieces;             // in assembly order
     std::string sequence_source;               // "scene" or "chosen"
+    // Chosen only after the first choice failed: what failed, the order found.
+    std::string sequence_note;
 };
 
 struct TaskOptions {
@@ -100,6 +102,15 @@ struct TaskOptions {
 class TaskError : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
+};
+
+// Thrown (a TaskError) when the task layer proves that no plan exists: every
+// assembly order that keeps each piece supported reaches a piece with no
+// chain of stages (task_certify.cpp says what the proof covers). The
+// planner exits 4 on it, 3 on a plain TaskError (nothing found).
+class TaskImpossible : public TaskError {
+public:
+    using TaskError::TaskError;
 };
 
 AssemblyTask build_task(const scene::Scene &sc, const TaskOptions &opt);

@@ -11,6 +11,8 @@
 
 #include <array>
 #include <map>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace plan {
@@ -21,6 +23,17 @@ struct PieceData {
     std::vector<std::array<signed char, 3>> rot;  // [grasp][0: none, 1: +pi/2, 2: -pi/2]: -1 not yet known, 0/1
     bool og_done = false;
     OrientationGraph og;
+    // The certificate's relaxation (task_certify.cpp): [family][grasp][rot]
+    // the hand places the piece on a bare table by some direction, -z or horizontal.
+    bool relaxed_done = false;
+    std::vector<std::vector<std::array<char, 3>>> place_any;
+};
+
+// What one piece's plan after a given set of placed pieces came to.
+struct PieceResult {
+    enum Status { Planned, Impossible, NotFound } status = NotFound;
+    std::string why;   // Impossible / NotFound: the reason
+    PieceTask pt;      // Planned
 };
 
 class Builder {
@@ -73,11 +86,29 @@ private:
     bool on_table(const std::vector<Shape> &cells) const;
     void regrasp(int i, uint32_t placed, const ShapeSet &env, PieceTask &pt);
 
-    // task_sequence.cpp: assembly sequence by disassembly (10a)
+    // task_sequence.cpp: assembly sequence by disassembly (10a), and the
+    // search over every supported order when the first choice fails
     bool placeable(int i, uint32_t placed, bool need_removal);
     int placement_score(int i, uint32_t placed);
     std::vector<int> choose_sequence();
     bool solve_sequence(bool need_removal, std::vector<int> &order);
+    std::vector<PieceTask> search_orders(const std::vector<int> &first, int failed_at);
+    bool viable(uint32_t m);
+    bool order_dfs(uint32_t m, std::vector<int> &order);
+    std::vector<int> candidates_at(uint32_t m);
+    std::string set_name(uint32_t m) const;
+    std::string piece_label(int i) const;
+    std::vector<int> rank_;            // preference of each piece in the search (its place in the first choice)
+    std::vector<signed char> viable_;  // per placed set: -1 unknown, 0 no relaxed order completes it, 1 one does
+    std::vector<char> dead_;           // per placed set: the search found no order completing it
+    int sets_tried_ = 0;
+    uint32_t furthest_ = 0;            // the placed set with most pieces the relaxation's orders reach
+
+    // task_certify.cpp: the proof that a piece has no chain of stages
+    void relax(char c);
+    std::string blocked(int i, uint32_t placed);
+    const PieceResult &piece_result(int i, uint32_t placed);
+    std::map<std::pair<int, uint32_t>, PieceResult> results_;
 };
 
 }  // namespace task_detail

@@ -2,6 +2,8 @@
 // the scene gives none.
 #include "task_builder.hpp"
 
+#include <algorithm>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <string>
@@ -71,7 +73,7 @@ std::vector<int> Builder::choose_sequence()
     std::string stuck;
     for (int i = 0; i < n_; i++)
         if (!placeable(i, 0, false)) stuck += std::string(stuck.empty() ? "" : " ") + sc_.pieces[i].piece;
-    throw TaskError("no assembly sequence: no order places every piece supported and clear of the waiting starts"
+    throw TaskImpossible("no assembly sequence: no order places every piece supported and clear of the waiting starts"
                     " (first placements impossible for: " + stuck + ")");
 }
 
@@ -104,6 +106,142 @@ bool Builder::solve_sequence(bool need_removal, std::vector<int> &order)
     order.clear();
     for (uint32_t m = 0; m != full; m |= 1u << pick[m]) order.push_back(pick[m]);
     return true;
+}
+
+// "V (goal at x, y, z m)": the piece and its goal pose's position.
+std::string Builder::piece_label(int i) const
+{
+    const Eigen::Vector3d t = sc_.pieces[i].goal.translation();
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%c (goal at %.3f, %.3f, %.3f m)", sc_.pieces[i].piece, t.x(), t.y(), t.z());
+    return buf;
+}
+
+// The pieces of a placed set by letter, "nothing" for none.
+std::string Builder::set_name(uint32_t m) const
+{
+    std::string s;
+    for (int j = 0; j < n_; j++)
+        if (m >> j & 1u) s += sc_.pieces[j].piece;
+    return s.empty() ? "nothing" : s;
+}
+
+// Pieces that can come next after m (supported, clear of the waiting
+// starts), in the order of the first choice.
+std::vector<int> Builder::candidates_at(uint32_t m)
+{
+    std::vector<int> out;
+    for (int i = 0; i < n_; i++)
+        if (!(m >> i & 1u) && placeable(i, m, false)) out.push_back(i);
+    std::stable_sort(out.begin(), out.end(), [&](int a, int b) { return rank_[a] < rank_[b]; });
+    return out;
+}
+
+// Some order completes m in the relaxation (task_certify.cpp): every
+// supported next piece is tried, so false is a proof for this placed set.
+bool Builder::viable(uint32_t m)
+{
+    const uint32_t full = (1u << n_) - 1;
+    if (m == full) return true;
+    if (viable_[m] >= 0) return viable_[m] == 1;
+    if (__builtin_popcount(m) > __builtin_popcount(furthest_) || viable_[furthest_] < 0) furthest_ = m;
+    bool ok = false;
+    for (int i : candidates_at(m))
+        if (blocked(i, m).empty() && viable(m | 1u << i)) {
+            ok = true;
+            break;
+        }
+    viable_[m] = ok ? 1 : 0;
+    return ok;
+}
+
+// Depth first over the placed sets, the pieces' own plans memoised per
+// (piece, placed set); sets the relaxation rules out are not entered.
+bool Builder::order_dfs(uint32_t m, std::vector<int> &order)
+{
+    const uint32_t full = (1u << n_) - 1;
+    if (m == full) return true;
+    if (dead_[m] || !viable(m)) return false;
+    sets_tried_++;
+    for (int i : candidates_at(m)) {
+        if (!viable(m | 1u << i)) continue;
+        const PieceResult &r = piece_result(i, m);
+        if (r.status != PieceResult::Planned) continue;
+        if (order_dfs(m | 1u << i, order)) {
+            order.push_back(i);
+            return true;
+        }
+    }
+    dead_[m] = 1;
+    return false;
+}
+
+// After the first choice failed at piece first[failed_at]: every order
+// that keeps each piece supported, until one has a plan for every piece.
+// Throws TaskImpossible when the relaxation rules out every order, else
+// TaskError when none was found.
+std::vector<PieceTask> Builder::search_orders(const std::vector<int> &first, int failed_at)
+{
+    const uint32_t full = (1u << n_) - 1;
+    rank_.assign(n_, n_);
+    for (size_t k = 0; k < first.size(); k++) rank_[first[k]] = (int)k;
+    viable_.assign(full + 1, -1);
+    furthest_ = 0;
+    dead_.assign(full + 1, 0);
+    uint32_t m0 = 0;
+    for (int k = 0; k < failed_at; k++) m0 |= 1u << first[k];
+    const int fi = first[failed_at];
+    const PieceResult &r0 = piece_result(fi, m0);
+    const std::string first_why = std::string("the first choice failed at piece ") + sc_.pieces[fi].piece + " after " +
+                                  set_name(m0) + ": " + r0.why;
+    std::vector<int> order;
+    if (order_dfs(0, order)) {
+        std::reverse(order.begin(), order.end());
+        std::vector<PieceTask> out;
+        uint32_t m = 0;
+        for (int i : order) {
+            out.push_back(piece_result(i, m).pt);
+            m |= 1u << i;
+        }
+        return out;
+    }
+    if (!viable(0)) {
+        // Which piece the proof turns on: one blocked after every set an order reaches.
+        for (int i = 0; i < n_; i++) {
+            int sets = 0, blocked_sets = 0;
+            uint32_t least = full;
+            std::string why;
+            for (uint32_t m = 0; m < full; m++) {
+                if ((m >> i & 1u) || (m != 0 && viable_[m] < 0) || !placeable(i, m, false)) continue;
+                sets++;
+                const std::string b = blocked(i, m);
+                if (b.empty()) continue;
+                blocked_sets++;
+                if (__builtin_popcount(m) < __builtin_popcount(least) || why.empty()) {
+                    least = m;
+                    why = b;
+                }
+            }
+            if (sets > 0 && blocked_sets == sets)
+                throw TaskImpossible("piece " + piece_label(i) + ": after every set of pieces an order "
+                                     "can place before it (" + std::to_string(sets) + " set(s), e.g. after " +
+                                     set_name(least) + "): " + why);
+        }
+        // The order is the problem: say how far the furthest order gets and what stops it there.
+        std::string there;
+        for (int i = 0; i < n_; i++) {
+            if (furthest_ >> i & 1u) continue;
+            const std::string b = placeable(i, furthest_, false) ? blocked(i, furthest_) : "not supported yet";
+            there += std::string(there.empty() ? "" : "; ") + piece_label(i) + ": " + b;
+        }
+        throw TaskImpossible("the order: every piece can be placed after some of the others, but every order that "
+                             "keeps each piece supported comes to a piece that cannot; the furthest gets to " +
+                             set_name(furthest_) + " (" + std::to_string(__builtin_popcount(furthest_)) + " of " +
+                             std::to_string(n_) + "), then " + there);
+    }
+    throw TaskError("no order found (" + std::to_string(sets_tried_) + " placed sets searched): " + first_why +
+                    "; orders exist in which every piece has a chain of grasps on a bare table, but for each of them "
+                    "the search found no reachable intermediate poses or grasps for some piece (not proven impossible)");
 }
 
 }  // namespace task_detail

@@ -20,3 +20,8 @@ TEST_DEPS += $(PLANNER_BIN) $(PLAN_CHECK) $(BIN)/executive
 # planner --dump-task: the task JSON against the scene and poses recomputed
 # here, the plan unchanged by it, atomic write, bad input.
 TESTS += tests/planner/test_dump_task.py
+
+# The order search and the certificate of impossibility (exit 4): a boxed-in
+# piece, a cube whose first order fails, determinism.
+TESTS += tests/planner/test_certificate.py
+

@@ -84,7 +84,8 @@ for kind, seeds in SEEDS.items():
         taplib.check(ta == tb, "%s seed %d: same seed, byte-identical file (other hash seed)" % (kind, seed))
         pr = subprocess.run([PLANNER, a, "-o", os.path.join(tmp, "p.wpf"), "--time-limit", "0.001"],
                             capture_output=True, text=True)
-        taplib.check(pr.returncode in (0, 3), "%s seed %d: the scene validator accepts it" % (kind, seed),
+        # 3 nothing found in the limit, 4 proved impossible: both past the validator.
+        taplib.check(pr.returncode in (0, 3, 4), "%s seed %d: the scene validator accepts it" % (kind, seed),
                      "planner exit %d: %s" % (pr.returncode, pr.stderr.strip()[-300:]))
         doc = yaml.safe_load(ta)
         connected, layers, off = structure_facts(doc)
