@@ -170,6 +170,10 @@ def planner_refs_md(cfg, P):
                "after).", ""]
         with open(ab) as f:
             md += [f.read().rstrip("\n"), ""]
+    cube = os.path.join(cfg.out, "data", "cube_survey.md")
+    if os.path.exists(cube):  # tools/scenegen/cube_survey.py (not rerun by make bench)
+        with open(cube) as f:
+            md += ["<!-- cube-survey begin -->", f.read().rstrip("\n"), "<!-- cube-survey end -->", ""]
     md += ["![planner box plot](planner_time_boxplot.png)", ""]
     oc = P.get("ompl_check", {})
     md += ["OMPL benchmark logs (one per formation, both algorithms as two planners; the text format of "

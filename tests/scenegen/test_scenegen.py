@@ -130,6 +130,24 @@ for path in sorted(glob.glob(os.path.join(REPO, "scenes", "soma_cube_*.yaml"))):
     taplib.check(again == text, "%s is scenegen.py %s" % (os.path.relpath(path, REPO), " ".join(args)),
                  "no Made-by line" if not ok else "the file differs from the generator's output")
 
+# cube --solution S --orientation K: the cells fill the 3x3x3 block, the
+# filling is in solution S's class, and the six faces give six different
+# fillings whose bottom layers are the six faces of the canonical grid.
+import soma_cube  # noqa: E402
+_, keys = scenegen.cube_solutions()
+for sol in (1, 97, 240):
+    bottoms = set()
+    for k in range(6):
+        struct, _ = scenegen.cube_standing(sol, k)
+        cells = {c: L for L, cs in scenegen.st.structure_cells(struct).items() for c in cs}
+        full = sorted(cells) == [(x, y, z) for x in range(3) for y in range(3) for z in range(3)]
+        g = "".join(cells.get((b % 3, b // 3 % 3, b // 9), "?") for b in range(27)) if full else ""
+        bottoms.add(g[:9])
+        taplib.check(full and soma_cube.canonical(g) == keys[sol - 1],
+                     "cube solution %d face %d: fills the cube, in its class" % (sol, k))
+    taplib.check(len(bottoms) == 6, "cube solution %d: six faces, six different bottom layers" % sol,
+                 "%d distinct" % len(bottoms))
+
 left = [f for f in glob.glob(os.path.join(tmp, "**", "*tmp*"), recursive=True)]
 taplib.check(not left, "no temporary files left behind", str(left))
 sys.exit(taplib.exit_status())

@@ -222,6 +222,34 @@ def cube_structure(rng, tries=200):
     raise GenError("no cube filling with a lowering order in %d tries" % tries)
 
 
+# The six ways the cube can stand: the cube face (outward normal, grid
+# frame) that rests on the table. The 24 rotations fall into these six
+# classes of four, which differ only by a turn about the vertical, and the
+# placement draws the structure's yaw anyway.
+CUBE_DOWN_FACES = ((0, 0, -1), (0, 0, 1), (1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0))
+CUBE_DOWN_NAMES = ("-z", "+z", "+x", "-x", "+y", "-y")
+
+
+def cube_standing(solution, orientation):
+    """{letter: (R, t)} of distinct solution `solution` (1-based, canonical
+    order) standing on face CUBE_DOWN_FACES[orientation]: its canonical grid
+    turned by the first proper rotation taking that face's normal to -z.
+    Pieces listed in a lowering order when there is one, else lowest first."""
+    import soma_cube
+    _, keys = cube_solutions()
+    if not 1 <= solution <= len(keys):
+        raise GenError("--solution %d: not in 1..%d" % (solution, len(keys)))
+    if not 0 <= orientation < len(CUBE_DOWN_FACES):
+        raise GenError("--orientation %d: not in 0..%d" % (orientation, len(CUBE_DOWN_FACES) - 1))
+    n = CUBE_DOWN_FACES[orientation]
+    k = next(i for i, m in enumerate(soma.SYMMETRIES)
+             if soma.det(m) == 1 and tuple(soma.apply(m, n)) == (0, 0, -1))
+    pieces = soma_cube.pieces_of_grid(soma_cube.transform_grid(keys[solution - 1], k))
+    lowering = st.assembly_order(pieces)
+    order = lowering or sorted(pieces, key=lambda L: (min(c[2] for c in pieces[L]), L))
+    return st.from_cells({L: pieces[L] for L in order}), lowering is not None
+
+
 # ---- writing ---------------------------------------------------------------
 
 def num(v):
@@ -282,7 +310,7 @@ def goal_squares(struct, pl):
     return cell_squares(cent, pl.yaw)
 
 
-def generate(kind, seed, formation=None, pieces=None, name=None, repo=soma.REPO):
+def generate(kind, seed, formation=None, pieces=None, name=None, repo=soma.REPO, solution=None, orientation=0):
     """The scene text for (kind, seed); pure function of its arguments."""
     rng = geom.Rng(seed * 0x100000001B3 ^ zlib.crc32(kind.encode()))
     data, sequence = None, None
@@ -310,6 +338,13 @@ def generate(kind, seed, formation=None, pieces=None, name=None, repo=soma.REPO)
             header = ["Generated scene: formation %d's goal structure turned and moved, new starts." % k]
         else:
             header = ["Generated scene: formation %d's goal structure in place, new starts." % k]
+    elif kind == "cube" and solution:
+        struct, _ = cube_standing(solution, orientation)
+        pl = place_structure(rng, struct)
+        cmd += " --solution %d --orientation %d" % (solution, orientation)
+        header = ["Generated scene: the 3x3x3 Soma cube, solution %d of the 240 distinct ones" % solution,
+                  "(tools/scenegen/soma_cube.py, canonical order), standing on its %s face (grid frame)."
+                  % CUBE_DOWN_NAMES[orientation]]
     elif kind == "cube":
         struct, sol, nsol = cube_structure(rng)
         pl = place_structure(rng, struct)
@@ -344,6 +379,10 @@ def main(argv=None):
     ap.add_argument("--pieces", type=int, choices=range(1, 8), metavar="N",
                     help="pieces in a random structure, 1-7 (default: drawn from the seed)")
     ap.add_argument("--name", help="scene name (default gen_KIND_SEED)")
+    ap.add_argument("--solution", type=int, metavar="S",
+                    help="cube: distinct solution S (1-240, canonical order) instead of a random filling")
+    ap.add_argument("--orientation", type=int, default=0, choices=range(6), metavar="K",
+                    help="cube with --solution: the face it stands on, 0-5 = -z +z +x -x +y -y (default 0)")
     a = ap.parse_args(argv)
     if a.seed < 0:
         ap.error("--seed: %d is negative" % a.seed)
@@ -351,10 +390,15 @@ def main(argv=None):
         ap.error("--formation applies to new-starts and moved only")
     if a.pieces and a.kind != "random-structure":
         ap.error("--pieces applies to random-structure only")
+    if a.solution is not None and a.kind != "cube":
+        ap.error("--solution applies to cube only")
+    if a.orientation and a.solution is None:
+        ap.error("--orientation applies with --solution only")
     if a.name is not None and (not a.name or any(ch.isspace() or ch in ":#{}[],'\"" for ch in a.name)):
         ap.error("--name: '%s' is not a plain name" % a.name)
     try:
-        text = generate(a.kind, a.seed, a.formation, a.pieces, a.name)
+        text = generate(a.kind, a.seed, a.formation, a.pieces, a.name, solution=a.solution,
+                        orientation=a.orientation)
     except (GenError, st.StructureError) as e:
         print("scenegen: %s --seed %d: %s" % (a.kind, a.seed, e), file=sys.stderr)
         return 1

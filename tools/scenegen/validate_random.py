@@ -121,6 +121,24 @@ def load_json(path):
         return None
 
 
+def replay_native(scene, plan, d, timeout):
+    """Replay over the native lockstep link into d/replay; (replay exit, wall s,
+    executive exit, sim exit, class, facts) as judge_report says."""
+    rrc, rt = run([sys.executable, os.path.join(REPO, "tools", "dev", "replay_local.py"), scene, plan, "--out",
+                   os.path.join(d, "replay")], os.path.join(d, "replay.log"), timeout)
+    status = {}
+    try:
+        for ln in open(os.path.join(d, "replay", "status")):
+            k, _, v = ln.strip().partition("=")
+            status[k] = v
+    except OSError:
+        pass
+    exec_rc = int(status["executive"]) if "executive" in status else None
+    sim_rc = int(status["sim"]) if "sim" in status else None
+    cls, facts = judge_report(load_json(os.path.join(d, "replay", "report.json")), exec_rc, sim_rc)
+    return rrc, rt, exec_rc, sim_rc, cls, facts
+
+
 def one_scene(i, a, kinds, out):
     kind = kinds[i % len(kinds)]
     seed = a.seed * 1000 + i
@@ -140,7 +158,8 @@ def one_scene(i, a, kinds, out):
                    str(a.time_limit)], os.path.join(d, "planner.log"), a.time_limit * 3 + 60)
     rec["planner_rc"], rec["plan_wall_s"] = prc, round(pt, 2)
     if prc != 0:
-        rec.update(cls="plan-failed", why=last_line(os.path.join(d, "planner.log"), r"^planner: ") or "timeout")
+        log = os.path.join(d, "planner.log")  # exit 4: its proof's "impossible:" line
+        rec.update(cls="plan-failed", why=last_line(log, r"^impossible: ") or last_line(log, r"^planner: ") or "timeout")
         return rec
     rec["regrasps"] = int((re.search(r"\((\d+) re-grasps\)", open(os.path.join(d, "planner.log")).read()) or
                            [0, 0])[1])
@@ -150,19 +169,8 @@ def one_scene(i, a, kinds, out):
         check = crc == 0
         rec["check"] = last_line(os.path.join(d, "plan_check.log"))
     rec["check_ok"] = check
-    rrc, rt = run([sys.executable, os.path.join(REPO, "tools", "dev", "replay_local.py"), scene, plan, "--out",
-                   os.path.join(d, "replay")], os.path.join(d, "replay.log"), a.replay_timeout)
-    status = {}
-    try:
-        for ln in open(os.path.join(d, "replay", "status")):
-            k, _, v = ln.strip().partition("=")
-            status[k] = v
-    except OSError:
-        pass
-    exec_rc = int(status["executive"]) if "executive" in status else None
-    sim_rc = int(status["sim"]) if "sim" in status else None
+    rrc, rt, exec_rc, sim_rc, cls, facts = replay_native(scene, plan, d, a.replay_timeout)
     rec.update(replay_rc=rrc, exec_rc=exec_rc, sim_rc=sim_rc, replay_wall_s=round(rt, 1))
-    cls, facts = judge_report(load_json(os.path.join(d, "replay", "report.json")), exec_rc, sim_rc)
     rec.update(facts)
     if exec_rc not in (0, None):
         rec["exec_fault"] = last_line(os.path.join(d, "replay", "executive.log"), r"^executive: (FAULT|ESTOP)")
