@@ -197,16 +197,20 @@ def main(argv=None):
     ap.add_argument("--wall", type=float, default=0.0, help="with --from-json: the earlier run's wall time [s]")
     ap.add_argument("--results", metavar="FILE", help="put the summary into FILE (bench/RESULTS.md)")
     ap.add_argument("--bin", default=os.path.join(REPO, "build", "bin"))
-    ap.add_argument("--from-json", metavar="FILE", help="summarise the records of an earlier run's results.json "
+    ap.add_argument("--exclude", metavar="FILE", action="append", default=[],
+                    help="skip the pairs of an earlier run's results.json (repeatable)")
+    ap.add_argument("--from-json", metavar="FILE", action="append", help="summarise the records of an earlier run's results.json "
                     "(the lowering-order flags recomputed) instead of running")
     a = ap.parse_args(argv)
     if a.from_json:
-        with open(a.from_json) as f:
-            records = json.load(f)
+        records = []
+        for path in a.from_json:
+            with open(path) as f:
+                records += json.load(f)
         for r in records:
             r["lowering_order"] = scenegen.cube_standing(r["solution"], scenegen.CUBE_DOWN_NAMES.index(r["face"]))[1]
         md = summary(records, "cube_survey.py --sample %d --seed %d --replay %d (summarised again from %s)" % (
-            a.sample, a.seed, a.replay, os.path.relpath(a.from_json, REPO)), a.wall)
+            a.sample, a.seed, a.replay, ", ".join(os.path.relpath(p, REPO) for p in a.from_json)), a.wall)
         publish(a.results, md)
         sys.stdout.write(md)
         return 0
@@ -215,7 +219,14 @@ def main(argv=None):
     os.makedirs(a.out, exist_ok=True)
     t0 = time.monotonic()
     records = []
-    todo = pairs(a.sample, a.seed)
+    done = set()
+    for path in a.exclude:
+        with open(path) as f:
+            done |= {(r["solution"], scenegen.CUBE_DOWN_NAMES.index(r["face"])) for r in json.load(f)}
+    todo = [p for p in pairs(0, a.seed) if p not in done]
+    if a.sample:
+        rng = geom.Rng(a.seed * 0x9E3779B1 + 17)
+        todo = sorted(rng.shuffled(todo)[:a.sample])
     for n, (s, k) in enumerate(todo):
         try:
             rec = one(s, k, a, a.out)
