@@ -194,6 +194,7 @@ def main(argv=None):
     ap.add_argument("--replay", type=int, default=0, metavar="K", help="replay the first K planned scenes")
     ap.add_argument("--replay-timeout", type=float, default=900.0)
     ap.add_argument("--out", default=os.path.join(REPO, "build", "cube-survey"))
+    ap.add_argument("--label", help="with --from-json: the command lines of the runs, for the summary")
     ap.add_argument("--wall", type=float, default=0.0, help="with --from-json: the earlier run's wall time [s]")
     ap.add_argument("--results", metavar="FILE", help="put the summary into FILE (bench/RESULTS.md)")
     ap.add_argument("--bin", default=os.path.join(REPO, "build", "bin"))
@@ -209,8 +210,8 @@ def main(argv=None):
                 records += json.load(f)
         for r in records:
             r["lowering_order"] = scenegen.cube_standing(r["solution"], scenegen.CUBE_DOWN_NAMES.index(r["face"]))[1]
-        md = summary(records, "cube_survey.py --sample %d --seed %d --replay %d (summarised again from %s)" % (
-            a.sample, a.seed, a.replay, ", ".join(os.path.relpath(p, REPO) for p in a.from_json)), a.wall)
+        md = summary(records, "%s (summarised from %s)" % (a.label or "cube_survey.py", ", ".join(
+            os.path.relpath(p, REPO) for p in a.from_json)), a.wall)
         publish(a.results, md)
         sys.stdout.write(md)
         return 0
