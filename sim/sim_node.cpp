@@ -16,6 +16,7 @@ Node::Node(World &world, const NodeParams &params, double wall_now_s) : w_(world
         throw std::runtime_error("sim: --rate " + std::to_string(p_.rate_hz) +
                                  " Hz does not divide the physics rate (1 / step_s)");
     tick_s_ = steps_per_tick_ * w_.params().step_s;
+    grip_status_calc_.configure(p_.grip, tick_s_);
     for (int i = 0; i < UR5E_DOF; i++) {
         sp_prev_[i] = sp_cur_[i] = hold_q_[i] = w_.arm().q_rad[i];
         hold_qd_[i] = qd_cmd_[i] = 0;
@@ -313,28 +314,11 @@ bool Node::ref_at(double wall_s, double q[UR5E_DOF], double qd[UR5E_DOF])
 // ---------------------------------------------------------------- physics
 void Node::update_grip_status()
 {
-    const GripperState &g = w_.gripper();
     const gripper_params_t &gp = w_.scene().gripper;
     const double width_cmd = std::max(0.0, std::min(grip_width_cmd_, gp.width_max_m));
     const double rot_cmd = std::max(-gp.rot_limit_rad, std::min(grip_rot_cmd_, gp.rot_limit_rad));
-    const bool moving =
-        std::fabs(g.width_rate_m_s) > p_.grip_moving_width_m_s || std::fabs(g.rot_rate_rad_s) > p_.grip_moving_rot_rad_s;
-    const bool reached = !moving && std::fabs(g.width_m - width_cmd) < p_.grip_reached_width_m &&
-                         std::fabs(g.rot_rad - rot_cmd) < p_.grip_reached_rot_rad;
-    const bool stall_now = width_cmd < g.width_m - p_.grip_reached_width_m &&
-                           std::fabs(g.width_rate_m_s) < p_.grip_moving_width_m_s &&
-                           g.force_n >= p_.grip_stall_force_frac * grip_force_cmd_;
-    if (!stall_now)
-        stall_since_s_ = -1;
-    else if (stall_since_s_ < 0)
-        stall_since_s_ = w_.time_s();
-    const bool stalled = stall_now && w_.time_s() - stall_since_s_ >= p_.grip_stall_time_s - 1e-9;
-    uint8_t s = 0;
-    if (moving) s |= UR5E_CAN_GRIP_STATUS_MOVING;
-    if (reached) s |= UR5E_CAN_GRIP_STATUS_REACHED;
-    if (stalled) s |= UR5E_CAN_GRIP_STATUS_STALLED;
-    if (state_[GRIP] == UR5E_CAN_STATE_FAULT || state_[GRIP] == UR5E_CAN_STATE_ESTOP) s |= UR5E_CAN_GRIP_STATUS_FAULT;
-    grip_status_ = s;
+    const bool fault = state_[GRIP] == UR5E_CAN_STATE_FAULT || state_[GRIP] == UR5E_CAN_STATE_ESTOP;
+    grip_status_ = grip_status_calc_.update(w_.gripper(), width_cmd, rot_cmd, grip_force_cmd_, w_.time_s(), fault);
 }
 
 void Node::run_tick(FrameSink &out)

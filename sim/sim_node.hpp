@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cstdint>
 
+#include "sim_grip_status.hpp"
 #include "sim_world.hpp"
 
 extern "C" {
@@ -42,12 +43,7 @@ struct NodeParams {
     double aux_period_s = 1.0 / UR5E_CAN_AUX_RATE_HZ;  // VEL/EFF frames every this much sim time [s]
     bool emcy_on_contact = false;        // send EMCY COLLISION on each unplanned contact
     double hold_decel_rad_s2 = UR5E_JOINT_ACC_LIMIT_RAD_S2;  // HOLD decelerates the arm at this [rad/s^2]
-    double grip_reached_width_m = 5e-4;  // REACHED: |width - command| below this [m] ...
-    double grip_reached_rot_rad = 2e-3;  // ... and |rotation - command| below this [rad]
-    double grip_moving_width_m_s = 1e-3; // MOVING: finger rate above this [m/s] ...
-    double grip_moving_rot_rad_s = 1e-2; // ... or pad rate above this [rad/s]
-    double grip_stall_time_s = 0.02;     // STALLED: closing, not moving, force near the limit this long [s]
-    double grip_stall_force_frac = 0.8;  // "near the limit": force above this fraction of it
+    GripStatusParams grip;               // MOVING / REACHED / STALLED criteria (sim_grip_status.hpp)
     double initial_grip_width_m = -1;    // gripper command before any setpoint; < 0: width_max
 };
 
@@ -222,7 +218,7 @@ private:
 
     // Gripper status.
     uint8_t grip_status_ = 0;
-    double stall_since_s_ = -1;       // sim time the stall condition began, -1 when not
+    GripStatus grip_status_calc_;
 
     uint32_t last_overrun_total_ = 0;
     long last_contacts_reported_ = 0;
