@@ -15,6 +15,12 @@ namespace sim {
 
 static bool is_pad(int body_id) { return body_id == ID_PAD0 || body_id == ID_PAD1; }
 
+double World::body_mu(int body_id) const
+{
+    const int i = body_id - body_first_piece_;
+    return i >= 0 && i < (int)pieces_.size() ? pieces_[(size_t)i].mu : params_.contact_mu;
+}
+
 // ---------------------------------------------------------------- contacts
 void World::near_callback(void *data, dGeomID g1, dGeomID g2) { static_cast<World *>(data)->near(g1, g2); }
 
@@ -191,10 +197,10 @@ void World::merge_and_create_contacts()
         dContact ct;
         std::memset(&ct, 0, sizeof ct);
         ct.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
-        ct.surface.mu = params_.contact_mu;
         ct.surface.soft_erp = params_.contact_soft_erp;
         const GeomTag *t1 = static_cast<const GeomTag *>(dGeomGetData(c.geom.g1));
         const GeomTag *t2 = static_cast<const GeomTag *>(dGeomGetData(c.geom.g2));
+        ct.surface.mu = std::min(body_mu(t1->body_id), body_mu(t2->body_id));
         const bool pad = is_pad(t1->body_id) || is_pad(t2->body_id);
         ct.surface.soft_cfm = pad ? params_.pad_contact_soft_cfm : params_.contact_soft_cfm;
         ct.surface.bounce = 0;

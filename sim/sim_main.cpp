@@ -55,6 +55,7 @@ struct Options {
     bool quiet = false;
     double perturb_mm = -1, perturb_deg = 0;   // --perturb-starts MM DEG (< 0: none)
     uint64_t seed = 1;                         // --seed N
+    sim::ModelPerturbation model;              // --perturb-cells/-friction/-mass/-grip-force (bounds < 0: none)
 };
 
 void usage(FILE *f)
@@ -63,7 +64,9 @@ void usage(FILE *f)
             "usage: sim SCENE --can IFACE [--lockstep] [--rate HZ] [--report FILE] [--lcm URL]\n"
             "           [--duration S] [--settle S] [--no-exit-at-end] [--exit-after-loss S]\n"
             "           [--gripper-width M] [--emcy-on-contact] [--rcvbuf BYTES]\n"
-            "           [--heartbeat-timeout-ms MS] [--perturb-starts MM DEG [--seed N]] [--quiet]\n"
+            "           [--heartbeat-timeout-ms MS] [--perturb-starts MM DEG] [--perturb-cells MM]\n"
+            "           [--perturb-friction LO HI] [--perturb-mass FRAC] [--perturb-grip-force FRAC]\n"
+            "           [--seed N] [--quiet]\n"
             "       sim SCENE --no-can [--duration S] [--report FILE] [--lcm URL]\n"
             "  SCENE may also be given as --scene SCENE.\n"
             "  --can IFACE        be the ARM (2) and GRIPPER (3) nodes on this SocketCAN interface\n"
@@ -89,6 +92,11 @@ void usage(FILE *f)
             "  --perturb-starts MM DEG  the truth apart from the scene: every piece's start moved on\n"
             "                     the table by up to MM mm and turned about the vertical by up to DEG\n"
             "                     degrees, uniform per piece, seeded by --seed N (default 1); in the report\n"
+            "  --perturb-cells MM  model error: each piece's cells grown by [-MM, MM] mm (e.g. 0.1)\n"
+            "  --perturb-friction LO HI  each piece's friction coefficient in [LO, HI]\n"
+            "  --perturb-mass FRAC  each piece's mass x (1 + [-FRAC, FRAC]) (e.g. 0.2)\n"
+            "  --perturb-grip-force FRAC  squeeze applied = commanded x (1 + [-FRAC, FRAC]) (e.g. 0.1)\n"
+            "                     (all uniform, seeded by --seed, each its own stream; in the report)\n"
             "Exit status: 0 done (report written), 1 bus/file error, 2 bad arguments or scene,\n"
             "3 the simulation blew up (no result).\n");
 }
@@ -191,6 +199,15 @@ int parse_args(int argc, char **argv, Options &o)
             o.quiet = true;
         } else if (a == "--perturb-starts") {
             if (!num(&o.perturb_mm, 0) || !num(&o.perturb_deg, 0)) return EXIT_USAGE;
+        } else if (a == "--perturb-cells") {
+            if (!num(&o.model.cell_m, 0)) return EXIT_USAGE;
+            o.model.cell_m *= 1e-3;
+        } else if (a == "--perturb-friction") {
+            if (!num(&o.model.mu_lo, 0) || !num(&o.model.mu_hi, o.model.mu_lo)) return EXIT_USAGE;
+        } else if (a == "--perturb-mass") {
+            if (!num(&o.model.mass_frac, 0)) return EXIT_USAGE;
+        } else if (a == "--perturb-grip-force") {
+            if (!num(&o.model.grip_force_frac, 0)) return EXIT_USAGE;
         } else if (a == "--seed") {
             double s = 0;
             if (!num(&s, 0)) return EXIT_USAGE;
@@ -282,9 +299,12 @@ int main(int argc, char **argv)
     }
 
     std::unique_ptr<sim::World> world;
+    sim::WorldParams wparams;
     try {
         const double w0 = o.gripper_width_m >= 0 ? o.gripper_width_m : sc.gripper.width_max_m;
-        world.reset(new sim::World(sc, sim::WorldParams(), w0));
+        o.model.seed = o.seed;
+        if (o.model.any()) sim::perturb_model(sc, o.model, wparams);
+        world.reset(new sim::World(sc, wparams, w0));
     } catch (const std::exception &e) {
         fprintf(stderr, "sim: %s: %s\n", o.scene.c_str(), e.what());
         return EXIT_USAGE;
@@ -476,7 +496,9 @@ int main(int argc, char **argv)
     const double wall = wall_now_s() - wall0;
     sim::ReportInfo info;
     info.end_reason = end_reason;
-    if (o.perturb_mm >= 0) info.perturbation_json = sim::perturbation_json(perturb);
+    if (o.perturb_mm >= 0 || o.model.any())
+        info.perturbation_json = sim::perturbation_json(o.perturb_mm >= 0 ? &perturb : nullptr,
+                                                        o.model.any() ? &o.model : nullptr, sc, wparams);
     info.mode = o.no_can ? "none" : (o.lockstep ? "lockstep" : "realtime");
     info.wall_time_s = wall;
     info.physics_time_s = w.stats().step_wall_s;

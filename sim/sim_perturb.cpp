@@ -33,6 +33,66 @@ void perturb_starts(scene::Scene &sc, StartPerturbation &p)
     }
 }
 
+// Stream k of the seed: the draws of one option.
+static uint64_t stream(uint64_t seed, uint64_t k)
+{
+    uint64_t s = seed ^ (0xD1B54A32D192ED03ULL * (k + 1));
+    return next_u64(s);
+}
+
+static double sym(uint64_t &s, double bound) { return bound * (2.0 * uniform01(s) - 1.0); }
+
+void perturb_model(const scene::Scene &sc, const ModelPerturbation &m, WorldParams &wp)
+{
+    uint64_t sc_cell = stream(m.seed, 1), sc_mu = stream(m.seed, 2), sc_mass = stream(m.seed, 3),
+             sc_grip = stream(m.seed, 4);
+    const size_t n = sc.pieces.size();
+    wp.piece_cell_delta_m.clear();
+    wp.piece_mu.clear();
+    wp.piece_mass_scale.clear();
+    for (size_t i = 0; i < n && m.cell_m >= 0; i++) wp.piece_cell_delta_m.push_back(sym(sc_cell, m.cell_m));
+    for (size_t i = 0; i < n && m.mu_lo >= 0; i++) wp.piece_mu.push_back(m.mu_lo + (m.mu_hi - m.mu_lo) * uniform01(sc_mu));
+    for (size_t i = 0; i < n && m.mass_frac >= 0; i++) wp.piece_mass_scale.push_back(1.0 + sym(sc_mass, m.mass_frac));
+    wp.grip_force_scale = m.grip_force_frac >= 0 ? 1.0 + sym(sc_grip, m.grip_force_frac) : 1.0;
+}
+
+static std::string num_or_null(double v, double scale)
+{
+    if (v < 0) return "null";
+    char b[64];
+    std::snprintf(b, sizeof b, "%.9g", v * scale);
+    return b;
+}
+
+static std::string model_json(const ModelPerturbation &m, const scene::Scene &sc, const WorldParams &wp)
+{
+    std::string o = "{\"cell_mm\": " + num_or_null(m.cell_m, 1e3) + ", \"friction\": " +
+                    (m.mu_lo < 0 ? std::string("null") : "[" + num_or_null(m.mu_lo, 1) + ", " + num_or_null(m.mu_hi, 1) + "]") +
+                    ", \"mass_frac\": " + num_or_null(m.mass_frac, 1) + ", \"grip_force_frac\": " +
+                    num_or_null(m.grip_force_frac, 1) + ", \"grip_force_scale\": " + num_or_null(wp.grip_force_scale, 1) +
+                    ", \"pieces\": [";
+    for (size_t i = 0; i < sc.pieces.size(); i++) {
+        auto at = [i](const std::vector<double> &v, double scale) {
+            char b[64];
+            std::snprintf(b, sizeof b, "%.9g", v.empty() ? 0.0 : v[i] * scale);
+            return v.empty() ? std::string("null") : std::string(b);
+        };
+        o += std::string(i ? ", " : "") + "{\"piece\": \"" + sc.pieces[i].piece + "\", \"cell_delta_mm\": " +
+             at(wp.piece_cell_delta_m, 1e3) + ", \"mu\": " + at(wp.piece_mu, 1) + ", \"mass_scale\": " +
+             at(wp.piece_mass_scale, 1) + "}";
+    }
+    return o + "]}";
+}
+
+std::string perturbation_json(const StartPerturbation *s, const ModelPerturbation *m, const scene::Scene &sc,
+                              const WorldParams &wp)
+{
+    std::string o = s ? perturbation_json(*s) : "{\"seed\": " + std::to_string(m ? m->seed : 0) + "}";
+    if (!m) return o;
+    o.pop_back();  // the closing brace
+    return o + ", \"model\": " + model_json(*m, sc, wp) + "}";
+}
+
 std::string perturbation_json(const StartPerturbation &p)
 {
     char b[256];

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "scene/scene.hpp"
+#include "sim_world.hpp"
 
 namespace sim {
 
@@ -27,7 +28,28 @@ struct StartPerturbation {
 // turn uniform in [-max_rad, max_rad]); deterministic in the seed.
 void perturb_starts(scene::Scene &sc, StartPerturbation &p);
 
-// The report's "perturbation" member value (JSON object).
+// Model error, as a real cell has it (sim --perturb-cells MM, --perturb-friction
+// LO HI, --perturb-mass FRAC, --perturb-grip-force FRAC, --seed N): drawn
+// uniformly per piece (the grip force once per run), each option from its
+// own stream of the seed, so that adding one option leaves the others' draws
+// (and the start offsets) as they were. A bound < 0 leaves that quantity nominal.
+struct ModelPerturbation {
+    double cell_m = -1;                 // each piece's cells grown on every edge by [-cell_m, cell_m] [m]
+    double mu_lo = -1, mu_hi = -1;      // each piece's friction coefficient in [mu_lo, mu_hi] [-]
+    double mass_frac = -1;              // each piece's mass x (1 + [-frac, frac]) [-]
+    double grip_force_frac = -1;        // squeeze applied per newton commanded: 1 + [-frac, frac] [-]
+    uint64_t seed = 1;
+    bool any() const { return cell_m >= 0 || mu_lo >= 0 || mass_frac >= 0 || grip_force_frac >= 0; }
+};
+
+// Fills wp's model-error fields for the pieces of sc (sim_world.hpp).
+void perturb_model(const scene::Scene &sc, const ModelPerturbation &m, WorldParams &wp);
+
+// The report's "perturbation" member value (JSON object): the start offsets
+// (when s) and the model error applied (when m: the bounds and the values
+// drawn, from wp).
 std::string perturbation_json(const StartPerturbation &p);
+std::string perturbation_json(const StartPerturbation *s, const ModelPerturbation *m, const scene::Scene &sc,
+                              const WorldParams &wp);
 
 }  // namespace sim

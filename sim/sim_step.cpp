@@ -64,12 +64,12 @@ void World::apply_controls()
     // open hand holds each finger on its own position loop at full force.
     const bool squeezing = grip_width_cmd_m_ < grip_.width_m - 1e-4;
     const double bias = squeezing ? params_.centring_k_n_m * e + params_.centring_d_n_s_m * ed : 0.0;
-    const double force_floor_n = params_.centring_force_floor_fraction * grip_force_cmd_n_;
+    const double force_floor_n = params_.centring_force_floor_fraction * grip_force_cmd_n_ * params_.grip_force_scale;
     for (int s = 0; s < 2; s++) {
         const double pos = dJointGetSliderPosition(slider_[s]);
         const double v = clampd(params_.finger_kp_1_s * (target - pos), -params_.finger_speed_m_s, params_.finger_speed_m_s);
         // Finger 0 pushes towards +y: a grip centre offset to +y (e > 0) takes force from it.
-        const double f = grip_force_cmd_n_ + (s == 0 ? -bias : bias);
+        const double f = grip_force_cmd_n_ * params_.grip_force_scale + (s == 0 ? -bias : bias);
         dJointSetSliderParam(slider_[s], dParamVel, v);
         dJointSetSliderParam(slider_[s], dParamFMax, clampd(f, force_floor_n, params_.finger_force_max_n));
     }

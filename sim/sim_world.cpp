@@ -369,6 +369,14 @@ void World::build_gripper(double width_m)
     }
 }
 
+// A per-piece model error value, or the nominal one when none is given.
+static double per_piece(const std::vector<double> &v, size_t i, double nominal)
+{
+    if (v.empty()) return nominal;
+    if (i >= v.size()) throw std::runtime_error("sim: model error given for fewer pieces than the scene has");
+    return v[i];
+}
+
 void World::build_pieces()
 {
     body_first_piece_ = (int)body_names_.size();
@@ -386,7 +394,7 @@ void World::build_pieces()
         dMassSetZero(&m);
         for (int c = 0; c < sp->num_cells; c++) {
             dMass mc;
-            dMassSetBox(&mc, params_.piece_density_kg_m3, cube, cube, cube);
+            dMassSetBox(&mc, params_.piece_density_kg_m3 * per_piece(params_.piece_mass_scale, i, 1.0), cube, cube, cube);
             dMassTranslate(&mc, cube * sp->cells[c][0], cube * sp->cells[c][1], cube * sp->cells[c][2]);
             dMassAdd(&m, &mc);
         }
@@ -414,6 +422,8 @@ void World::build_pieces()
         pc.full_axis = vertical_axis(goal_r2.data());
         Eigen::Vector3d size(edge, edge, edge);
         size[pc.full_axis] = cube;
+        size += Eigen::Vector3d::Constant(per_piece(params_.piece_cell_delta_m, i, 0.0));
+        pc.mu = per_piece(params_.piece_mu, i, params_.contact_mu);
         for (int c = 0; c < sp->num_cells; c++) {
             Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
             T.translation() = cube * Eigen::Vector3d(sp->cells[c][0], sp->cells[c][1], sp->cells[c][2]) - pc.com_in_piece;

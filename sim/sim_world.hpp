@@ -96,6 +96,11 @@ struct WorldParams {
     // table and on another piece tilted ~1 deg, and either closed the gap to
     // a neighbour and pushed it.) [m]
     double piece_shrink_m = 0.5e-3;
+    // Model error (issue 15; sim --perturb-cells/-friction/-mass/-grip-force,
+    // sim_perturb.hpp), per piece in scene order; empty: nominal. Cells grown
+    // on every edge by [m]; mass x [-]; the Coulomb coefficient of every
+    // contact the piece makes (the lower of two pieces') [-].
+    std::vector<double> piece_cell_delta_m, piece_mass_scale, piece_mu;
     // Resting pieces are put to sleep (ODE auto-disable) so that they cost
     // nothing; a contact from any awake body wakes them in the same step.
     bool piece_auto_disable = true;
@@ -127,6 +132,7 @@ struct WorldParams {
     double finger_kp_1_s = 50.0;       // finger rate = kp * (target - pos) [1/s]
     double finger_force_n = 20.0;      // nominal squeeze force per finger (motor FMax) [N]
     double finger_force_max_n = 40.0;  // FMax after the centring bias, upper clamp [N]
+    double grip_force_scale = 1.0;     // the squeeze applied per newton commanded (model error) [-]
     double centring_k_n_m = 2e4;       // centring bias on grip-centre offset [N/m]
     double centring_d_n_s_m = 100.0;   // centring bias on its rate [N s/m]
     // A finger's FMax never drops below this fraction of the squeeze force:
@@ -255,6 +261,7 @@ private:
         Eigen::Vector3d com_in_piece = Eigen::Vector3d::Zero();  // COM in the piece frame [m]
         double mass_kg = 0;
         int full_axis = 2;   // piece-frame axis the cells are full height along (vertical at the goal)
+        double mu = 1.0;     // Coulomb coefficient of its contacts (WorldParams::piece_mu) [-]
     };
     struct RawContact {
         dContactGeom geom;  // as returned by dCollide
@@ -263,6 +270,7 @@ private:
     };
 
     void reduce_patches(int s, int e);
+    double body_mu(int body_id) const;  // friction coefficient of a monitor body's contacts
     void build_world();
     void build_static();
     void build_arm();

@@ -6,8 +6,120 @@
 #include <cstdio>
 
 #include "sim/sim_perturb.hpp"
+#include "sim/sim_world.hpp"
 #include "sim_test_scene.hpp"
 #include "tap.h"
+
+// The model-error draws: deterministic in the seed, each option its own
+// stream, within the bounds and reaching them.
+static void model_draws_case(const scene::Scene &base)
+{
+    tap_begin("perturb_model: seeded, one stream per option, bounded, reaching the bounds");
+    sim::ModelPerturbation all, fric;
+    all.cell_m = 1e-4;
+    all.mu_lo = fric.mu_lo = 0.5;
+    all.mu_hi = fric.mu_hi = 1.0;
+    all.mass_frac = 0.2;
+    all.grip_force_frac = 0.1;
+    all.seed = fric.seed = 7;
+    sim::WorldParams a, b, f;
+    sim::perturb_model(base, all, a);
+    sim::perturb_model(base, all, b);
+    sim::perturb_model(base, fric, f);
+    const size_t n = base.pieces.size();
+    CHECK(a.piece_cell_delta_m.size() == n && a.piece_mu.size() == n && a.piece_mass_scale.size() == n,
+          "sizes %zu %zu %zu for %zu pieces", a.piece_cell_delta_m.size(), a.piece_mu.size(), a.piece_mass_scale.size(), n);
+    CHECK(a.piece_mu == b.piece_mu && a.piece_mass_scale == b.piece_mass_scale && a.grip_force_scale == b.grip_force_scale,
+          "seed 7 twice gave different draws");
+    CHECK(f.piece_mu == a.piece_mu, "the friction draws changed when the other options were added");
+    CHECK(f.piece_cell_delta_m.empty() && f.piece_mass_scale.empty() && f.grip_force_scale == 1.0,
+          "options not given were drawn");
+    double cell = 0, mu_lo = 9, mu_hi = 0, mass = 0, grip = 0;
+    for (uint64_t seed = 1; seed <= 200; seed++) {
+        sim::WorldParams w;
+        all.seed = seed;
+        sim::perturb_model(base, all, w);
+        for (size_t i = 0; i < n; i++) {
+            cell = std::max(cell, std::fabs(w.piece_cell_delta_m[i]));
+            mu_lo = std::min(mu_lo, w.piece_mu[i]);
+            mu_hi = std::max(mu_hi, w.piece_mu[i]);
+            mass = std::max(mass, std::fabs(w.piece_mass_scale[i] - 1.0));
+        }
+        grip = std::max(grip, std::fabs(w.grip_force_scale - 1.0));
+    }
+    CHECK(cell <= 1e-4 && cell > 0.95e-4, "cells up to %.4f mm (bound 0.1)", cell * 1e3);
+    CHECK(mu_lo >= 0.5 && mu_lo < 0.525 && mu_hi <= 1.0 && mu_hi > 0.975, "mu %.4f..%.4f (0.5..1)", mu_lo, mu_hi);
+    CHECK(mass <= 0.2 && mass > 0.19, "mass off by up to %.4f (0.2)", mass);
+    CHECK(grip <= 0.1 && grip > 0.095, "grip force off by up to %.4f (0.1)", grip);
+    sim::WorldParams w7;
+    all.seed = 7;
+    sim::perturb_model(base, all, w7);
+    const std::string js = sim::perturbation_json(nullptr, &all, base, w7);
+    char mu0[64];
+    snprintf(mu0, sizeof mu0, "\"mu\": %.9g", w7.piece_mu[0]);
+    CHECK(js.find("\"model\"") != std::string::npos && js.find(mu0) != std::string::npos, "report block: %s", js.c_str());
+    tap_end();
+}
+
+// Each model error acts in the physics: friction (a slide's length), mass,
+// cell size (the rest height), grip force (the squeeze on a piece).
+static void model_physics_case()
+{
+    tap_begin("model error in the physics: slide, mass, rest height, squeeze");
+    const scene::Scene sc = simtest::make_scene(simtest::piece_yaml('L', 0.4, 0.3, 0.015, 0.0, 0.4, 0.3, 0.015, 0.0));
+    const double v0 = 0.2;  // launch speed [m/s]
+    double slide[2] = {0, 0}, z_rest[3] = {0, 0, 0}, mass[2] = {0, 0};
+    const double mu[2] = {1.0, 0.5};
+    for (int k = 0; k < 2; k++) {
+        sim::WorldParams p;
+        p.piece_auto_disable = false;
+        p.piece_mu = {mu[k]};
+        p.piece_mass_scale = {k ? 1.2 : 1.0};
+        sim::World w(sc, p, 0.06);
+        w.step_n(200);
+        mass[k] = w.piece_mass_kg(0);
+        const Eigen::Vector3d x0 = w.piece_pose(0).translation();
+        w.set_piece_velocity(0, Eigen::Vector3d(v0, 0, 0), Eigen::Vector3d::Zero());
+        w.step_n(1000);
+        slide[k] = (w.piece_pose(0).translation() - x0).x();
+    }
+    for (int k = 0; k < 2; k++) {
+        const double expect = v0 * v0 / (2.0 * mu[k] * 9.81);
+        CHECK(std::fabs(slide[k] - expect) < 0.1 * expect, "mu %.2f: slid %.3f mm, expected %.3f", mu[k], slide[k] * 1e3,
+              expect * 1e3);
+    }
+    CHECK(std::fabs(mass[1] / mass[0] - 1.2) < 1e-9, "mass %.5f kg vs %.5f kg nominal", mass[1], mass[0]);
+    const double delta[3] = {-1e-4, 0, 1e-4};
+    for (int k = 0; k < 3; k++) {
+        sim::WorldParams p;
+        p.piece_cell_delta_m = {delta[k]};
+        sim::World w(sc, p, 0.06);
+        w.step_n(500);
+        z_rest[k] = w.piece_pose(0).translation().z();
+    }
+    // A cell grown by d on every edge lifts the piece on the table by d / 2.
+    CHECK(std::fabs(z_rest[2] - z_rest[0] - 1e-4) < 1e-5 && std::fabs(z_rest[1] - z_rest[0] - 5e-5) < 1e-5,
+          "rest heights %.6f %.6f %.6f m for cells -0.1, 0, +0.1 mm", z_rest[0], z_rest[1], z_rest[2]);
+    // Squeeze: the piece put between the open pads (its cell (0,0,0) at the
+    // TCP, faces along the TCP axes), the grip closed at 20 N commanded.
+    double force[2] = {0, 0};
+    const double scale[2] = {1.0, 0.9};
+    for (int k = 0; k < 2; k++) {
+        sim::WorldParams p;
+        p.grip_force_scale = scale[k];
+        sim::World w(sc, p, 0.032);
+        w.set_piece_pose(0, w.tcp_pose());
+        w.set_gripper_setpoint(0.02, 0.0, 0.0, 20.0);
+        w.step_n(300);
+        force[k] = w.gripper().force_n;
+        CHECK(w.gripper().held_piece == 0, "scale %.1f: piece not held (width %.4f m)", scale[k], w.gripper().width_m);
+    }
+    CHECK(std::fabs(force[0] - 20.0) < 0.5 && std::fabs(force[1] - 18.0) < 0.5,
+          "squeeze %.2f N nominal, %.2f N at x0.9 (20 N commanded)", force[0], force[1]);
+    printf("# slides %.3f / %.3f mm (mu 1 / 0.5); rest z %.6f %.6f %.6f m; squeeze %.2f / %.2f N\n", slide[0] * 1e3,
+           slide[1] * 1e3, z_rest[0], z_rest[1], z_rest[2], force[0], force[1]);
+    tap_end();
+}
 
 int main()
 {
@@ -53,5 +165,7 @@ int main()
     CHECK(max_yaw <= a.max_rad + 1e-12 && max_yaw > 0.95 * a.max_rad, "largest turn %.6f deg", max_yaw * 180 / M_PI);
     CHECK(worst_z < 1e-15 && worst_tilt < 1e-12, "height moved %.3g m, tilt %.3g", worst_z, worst_tilt);
     tap_end();
+    model_draws_case(base);
+    model_physics_case();
     return tap_done();
 }
