@@ -49,7 +49,7 @@ constexpr int kExitNoPlan = 3;
 void usage(FILE *f) {
     std::fprintf(f,
                  "usage: planner SCENE -o PLAN [--seed N] [--time-limit S] [--algorithm paper|baseline] "
-                 "[--verbose] [--stats-json FILE] [--dump-task FILE]\n"
+                 "[--pose-tolerance MM DEG] [--verbose] [--stats-json FILE] [--dump-task FILE]\n"
                  "       planner SCENE --dump-task FILE [--seed N]\n");
 }
 
@@ -63,15 +63,17 @@ bool parse_u64(const char *s, uint64_t &out) {
     return true;
 }
 
-bool parse_pos_double(const char *s, double &out) {
+bool parse_double_min(const char *s, double &out, bool strictly_positive) {
     if (!s || !*s) return false;
     char *end = nullptr;
     errno = 0;
     const double v = std::strtod(s, &end);
-    if (errno || *end || !(v > 0.0) || !std::isfinite(v)) return false;
+    if (errno || *end || !std::isfinite(v) || !(strictly_positive ? v > 0.0 : v >= 0.0)) return false;
     out = v;
     return true;
 }
+bool parse_pos_double(const char *s, double &out) { return parse_double_min(s, out, true); }
+bool parse_nonneg_double(const char *s, double &out) { return parse_double_min(s, out, false); }
 
 // The si's own validity checker: self-collision and the static environment
 // (what the paper planner asks of a new node).
@@ -221,6 +223,7 @@ struct Options {
     std::string scene_path, out_path, algorithm = "paper", stats_path, dump_path;
     uint64_t seed = 1;
     double time_limit_s = 60.0;
+    double pose_tol_m = plan::kPoseToleranceDefault_m, pose_tol_rad = plan::kPoseToleranceDefault_rad;
     bool verbose = false;
 };
 
@@ -250,6 +253,16 @@ int parse_args(int argc, char **argv, Options &o) {
                 std::fprintf(stderr, "planner: --time-limit: '%s' is not a positive number of seconds\n", v);
                 return kExitBadInput;
             }
+        } else if (a == "--pose-tolerance") {
+            const char *mm = value("--pose-tolerance");
+            const char *deg = value("--pose-tolerance");
+            double m = 0, d = 0;
+            if (!parse_nonneg_double(mm, m) || !parse_nonneg_double(deg, d)) {
+                std::fprintf(stderr, "planner: --pose-tolerance: '%s %s' is not MM DEG (two numbers >= 0)\n", mm, deg);
+                return kExitBadInput;
+            }
+            o.pose_tol_m = m * 1e-3;
+            o.pose_tol_rad = d * M_PI / 180.0;
         } else if (a == "--algorithm") {
             o.algorithm = value("--algorithm");
             if (o.algorithm != "paper" && o.algorithm != "baseline") {
@@ -448,6 +461,11 @@ int main(int argc, char **argv) {
 
     plan::TaskOptions topt;
     topt.seed = seed;
+    // The hand keeps the pose tolerance's clearance on approach and release.
+    const double tol_clear_m = plan::tolerance_clearance_m(sc, o.pose_tol_m, o.pose_tol_rad);
+    topt.clearance_m = std::max(topt.clearance_m, tol_clear_m);
+    // The open hand leaves each side that clearance and 2 mm more.
+    topt.open_margin_m = std::max(topt.open_margin_m, 2.0 * (tol_clear_m + 0.002));
     plan::AssemblyTask task;
     if (const int rc = make_task(sc, topt, task); rc >= 0) return rc;
     const double t_task = elapsed();
@@ -457,6 +475,7 @@ int main(int argc, char **argv) {
     auto space = joint_space();
     plan::Arm arm(sc.robot_base, sc.gripper);
     plan::StageWorld world(sc, task);
+    world.set_open_hand_clearance(tol_clear_m);
     plan::MotionParams mp;
     mp.d_safe = gripper_d_safe(&sc.gripper);
     mp.pregrasp_distance = topt.pregrasp_distance_m;
@@ -476,8 +495,10 @@ int main(int argc, char **argv) {
 
     int S = kit.num_stages(), regrasps = 0;
     for (const plan::PieceTask &pt : task.pieces) regrasps += pt.regrasps();
-    std::fprintf(stderr, "planner: %s: %zu pieces, %d stages (%d re-grasps), sequence from %s, task %.3f s\n",
-                 sc.name.c_str(), task.pieces.size(), S, regrasps, task.sequence_source.c_str(), t_task);
+    std::fprintf(stderr, "planner: %s: %zu pieces, %d stages (%d re-grasps), sequence from %s, task %.3f s; "
+                 "pose tolerance %g mm / %g deg: open hand clear by %.2f mm\n",
+                 sc.name.c_str(), task.pieces.size(), S, regrasps, task.sequence_source.c_str(), t_task,
+                 o.pose_tol_m * 1e3, o.pose_tol_rad * 180.0 / M_PI, tol_clear_m * 1e3);
 
     int stage_no = 0;
     auto progress = [&](const plan::StageReport &r) {

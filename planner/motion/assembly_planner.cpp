@@ -98,6 +98,7 @@ void AssemblyPlanner::freeMemory() {
     asc_.clear();
     fg_axes_.clear();
     fg_rot_.clear();
+    fg_centre_.clear();
 }
 
 void AssemblyPlanner::clear() {
@@ -395,12 +396,15 @@ ob::PlannerStatus AssemblyPlanner::solve(const ob::PlannerTerminationCondition &
     asc_.assign(S, {});
     fg_axes_.assign(S, {});
     fg_rot_.assign(S, {});
+    fg_centre_.assign(S, {});
     for (int s = 0; s < S; ++s) {
         const Stage &st = kit_.stage(s);
         asc_[s].assign(st.feasible.size(), {});
         for (const StageGrasp &g : st.feasible) {
             fg_axes_[s].emplace_back(g.T_world_tcp_pick.translation(), g.T_world_tcp_pick.linear().col(2));
             fg_rot_[s].push_back(g.T_world_tcp_pick.linear());
+            const Eigen::Matrix3d &R = g.T_world_tcp_pick.linear();
+            fg_centre_[s].push_back(0.5 * (1.0 - std::fabs(R(2, 1))) + 0.5 * std::fabs(R(2, 2)));
         }
     }
     asc_from_ = 0;

@@ -125,6 +125,9 @@ private:
     std::vector<std::vector<std::vector<Asc>>> asc_;          // [stage][fg] associated nodes
     std::vector<std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>> fg_axes_;  // [stage][fg] (gcp, z)
     std::vector<std::vector<Eigen::Matrix3d>> fg_rot_;        // [stage][fg] TCP orientation at the pick
+    // How much of a resting piece's pose error (on the table, about the vertical) the
+    // grip takes out: 0.5 (closing axis horizontal) + 0.5 (approach vertical: the turn). [0, 1]
+    std::vector<std::vector<double>> fg_centre_;
     const std::vector<std::pair<int, Q>> *bias_goals_ = nullptr;  // grasp phase: standoff configurations
     std::vector<std::pair<int, Q>> bias_store_;               // what bias_targets() returned last
     const Node *bias_node_ = nullptr;                         // move phase: the pre-target

@@ -48,7 +48,8 @@ AssemblyPlanner::Node *AssemblyPlanner::add_node(const Q &q, Node *parent, bool 
 }
 
 // Algorithm 2, lines 7-15: for every stage still to come (piece m, pose o),
-// the feasible grasp of highest m = w_alpha alpha + w_beta beta with d > d_safe.
+// the feasible grasp of highest m = w_alpha alpha + w_beta beta with d > d_safe
+// (+ w_centre times how much of the pick's pose error its grip corrects).
 // Only grasps that pass the reachability prefilter (MotionKit::usable) take
 // part: a node given to a grasp the arm cannot use would be lost to the others.
 void AssemblyPlanner::associate(Node *n) {
@@ -75,7 +76,7 @@ void AssemblyPlanner::associate(Node *n) {
             const double len = v.norm();
             const double alpha = fz.dot(n->z);
             const double beta = -fz.dot(v) / len;
-            const double m = p.w_alpha * alpha + p.w_beta * beta;
+            const double m = p.w_alpha * alpha + p.w_beta * beta + p.w_centre * fg_centre_[s][fg];
             if (m > best_m) {
                 best_m = m;
                 best = fg;

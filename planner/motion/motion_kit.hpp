@@ -26,6 +26,7 @@ struct MotionParams {
     double d_preasm = 0.06;           // pre-target distance along -a [m]
     double w_alpha = 0.5;             // association metric weight of alpha
     double w_beta = 0.5;              // association metric weight of beta
+    double w_centre = 0.25;           // ... of the grip's centring of the pick's pose error (issue 15) [-]
     double range = 0.8;               // tree extension step, joint space Euclidean [rad]
     double goal_bias = 0.1;           // probability of sampling the stage's goal configuration
     double approach_step = 0.005;     // straight-line step in task space [m]

@@ -50,13 +50,13 @@ const ShapeSet &StageWorld::pieces(const Moment &m) const {
     return si.reach;
 }
 
-bool StageWorld::collides(const RobotPose &rp, const ShapeSet &set, std::string *why) {
+bool StageWorld::collides(const RobotPose &rp, const ShapeSet &set, double hand_margin, std::string *why) {
     std::string hit;
     if (set.intersects_any(rp.held, kHeldMargin, &hit)) {
         if (why) *why = "held piece vs " + hit;
         return true;
     }
-    if (set.intersects_any(rp.hand, kHandMargin, &hit)) {
+    if (set.intersects_any(rp.hand, hand_margin, &hit)) {
         if (why) *why = "hand vs " + hit;
         return true;
     }
@@ -69,12 +69,12 @@ bool StageWorld::collides(const RobotPose &rp, const ShapeSet &set, std::string 
 
 bool StageWorld::static_ok(const Q &q, const Moment &m) {
     robot_.pose(q.data(), m.width_m, held(m), rp_);
-    return !robot_.self_collides(rp_) && !collides(rp_, static_, nullptr);
+    return !robot_.self_collides(rp_) && !collides(rp_, static_, kHandMargin, nullptr);
 }
 
 bool StageWorld::full_ok(const Q &q, const Moment &m) {
     robot_.pose(q.data(), m.width_m, held(m), rp_);
-    return !robot_.self_collides(rp_) && !collides(rp_, static_, nullptr) && !collides(rp_, pieces(m), nullptr);
+    return !robot_.self_collides(rp_) && !collides(rp_, static_, kHandMargin, nullptr) && !collides(rp_, pieces(m), hand_margin(m), nullptr);
 }
 
 std::string StageWorld::explain(const Q &q, const Moment &m) {
@@ -82,8 +82,8 @@ std::string StageWorld::explain(const Q &q, const Moment &m) {
     std::string why;
     if (!ur5e_within_limits(q.data())) return "joint limit";
     if (robot_.self_collides(rp_, 1e-6, &why)) return "self: " + why;
-    if (collides(rp_, static_, &why)) return why;
-    if (collides(rp_, pieces(m), &why)) return why;
+    if (collides(rp_, static_, kHandMargin, &why)) return why;
+    if (collides(rp_, pieces(m), hand_margin(m), &why)) return why;
     return "";
 }
 

@@ -29,6 +29,11 @@ class StageWorld : public World {
 public:
     StageWorld(const scene::Scene &sc, const AssemblyTask &task);
 
+    // Pose tolerance (issue 15): with the hand open (reaching a piece,
+    // leaving one) palm, fingers and pads keep clearance_m (> the default
+    // -kHandMargin; task.hpp tolerance_clearance_m) from every resting piece.
+    void set_open_hand_clearance(double clearance_m) { open_hand_margin_ = -clearance_m; }
+
     bool static_ok(const Q &q, const Moment &m) override;
     bool full_ok(const Q &q, const Moment &m) override;
 
@@ -43,7 +48,8 @@ public:
     const RobotModel &robot() const { return robot_; }
 
 private:
-    bool collides(const RobotPose &rp, const ShapeSet &set, std::string *why);
+    bool collides(const RobotPose &rp, const ShapeSet &set, double hand_margin, std::string *why);
+    double hand_margin(const Moment &m) const { return m.phase == Phase::Carry ? kHandMargin : open_hand_margin_; }
 
     const AssemblyTask &task_;
     RobotModel robot_;
@@ -56,6 +62,7 @@ private:
     std::vector<StageInfo> stages_;
     ShapeSet done_;                     // every piece at its goal
     RobotPose rp_;                      // scratch, reused
+    double open_hand_margin_ = kHandMargin;  // hand vs resting pieces, Reach and Leave [m]
 };
 
 }  // namespace plan

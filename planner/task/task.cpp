@@ -197,4 +197,19 @@ AssemblyTask build_task(const scene::Scene &sc, const TaskOptions &opt)
     return b.run();
 }
 
+double tolerance_clearance_m(const scene::Scene &sc, double tol_m, double tol_rad)
+{
+    double lever = 0;
+    for (const scene::PieceSpec &ps : sc.pieces) {
+        const soma_piece_t *sp = soma_piece(ps.piece);
+        for (int c = 0; sp && c < sp->num_cells; c++)
+            for (int k = 0; k < 8; k++) {  // the cell's corners, in cells from the piece origin
+                const double x = sp->cells[c][0] + ((k & 1) ? 0.5 : -0.5), y = sp->cells[c][1] + ((k & 2) ? 0.5 : -0.5),
+                             z = sp->cells[c][2] + ((k & 4) ? 0.5 : -0.5);
+                lever = std::max(lever, sc.cube * std::sqrt(x * x + y * y + z * z));
+            }
+    }
+    return kHandClearanceBase_m + tol_m + tol_rad * lever;
+}
+
 }  // namespace plan

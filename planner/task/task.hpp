@@ -72,9 +72,23 @@ struct AssemblyTask {
     std::string sequence_source;               // "scene" or "chosen"
 };
 
+// Pose tolerance (issue 15): how far a piece may be from where the scene
+// says, a typical camera's. --pose-tolerance MM DEG.
+constexpr double kPoseToleranceDefault_m = 0.001;
+constexpr double kPoseToleranceDefault_rad = 1.0 * 3.14159265358979323846 / 180.0;
+// The hand's clearance kept from the pieces beyond the tolerance (the
+// motion layer's kHandMargin) [m].
+constexpr double kHandClearanceBase_m = 0.0005;
+
+// The clearance the hand keeps from a resting piece on approach and release
+// so that a piece off by tol_m and turned by tol_rad (about its origin,
+// the farthest cell corner of any piece of the scene on the lever) is
+// still not touched: kHandClearanceBase_m + tol_m + tol_rad * lever [m].
+double tolerance_clearance_m(const scene::Scene &sc, double tol_m, double tol_rad);
+
 struct TaskOptions {
     double pregrasp_distance_m = 0.06;         // pre-grasp offset along -TCP z
-    double clearance_m = 0.002;                // hand clearance when testing feasibility
+    double clearance_m = 0.002;                // hand clearance when testing feasibility (raised to the tolerance's)
     uint64_t seed = 1;                         // intermediate-pose choices
     double lift_m = 0.04;                      // straight lift after the pick, world +z [m]
     double retreat_m = 0.06;                   // straight retreat after the release, -TCP z [m]

@@ -20,3 +20,7 @@ TEST_DEPS += $(PLANNER_BIN) $(PLAN_CHECK) $(BIN)/executive
 # planner --dump-task: the task JSON against the scene and poses recomputed
 # here, the plan unchanged by it, atomic write, bad input.
 TESTS += tests/planner/test_dump_task.py
+
+# planner --pose-tolerance: the clearance computed here, the formations still
+# planned and checked, exit 3 for a tolerance the hand cannot keep.
+TESTS += tests/planner/test_pose_tolerance.py
