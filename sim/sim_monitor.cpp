@@ -27,7 +27,7 @@ void Monitor::init(const MonitorParams &p, const std::vector<BodyKind> &kinds, c
     episodes_.clear();
     episodes_.reserve((size_t)std::max(0, p.episode_capacity));
     held_piece_ = -1;
-    n_robot_contacts_ = n_piece_moves_ = 0;
+    n_robot_contacts_ = n_piece_moves_ = n_grip_centring_ = 0;
 }
 
 void Monitor::begin_step(double t_s)
@@ -121,6 +121,13 @@ void Monitor::end_step(bool grip_closing, const std::vector<Eigen::Isometry3d> &
     // 3. Pieces at rest that move without being held.
     for (int pi = 0; pi < np; pi++) {
         PieceRest &r = rest_[pi];
+        if (r.has_pending && pi == held_piece_) {  // the fingers moved it on their way to holding it
+            r.has_pending = false;
+            n_grip_centring_++;
+        } else if (r.has_pending && t_ - r.pending.t_start_s > p_.hold_grace_s) {
+            r.has_pending = false;
+            record(r.pending);
+        }
         if (pi == held_piece_) {
             r.state = HELD;
             r.window_t = -1;
@@ -161,9 +168,26 @@ void Monitor::end_step(bool grip_closing, const std::vector<Eigen::Isometry3d> &
             e.max_depth_m = 0;
             e.moved_m = dp;
             e.moved_rad = dr;
+            bool by_fingers = false, by_other = false;
             for (int b = 0; b < n_; b++)
-                if (touch_[idx(piece_ids_[pi], b)]) e.touching.push_back(b);
-            record(e);
+                if (touch_[idx(piece_ids_[pi], b)]) {
+                    e.touching.push_back(b);
+                    const BodyKind k = kinds_[(size_t)b];
+                    if (k == BODY_FINGER || k == BODY_PAD)
+                        by_fingers = true;
+                    else if (is_robot(k) || piece_of_body_[(size_t)b] >= 0)
+                        by_other = true;
+                }
+            // Pushed by the fingers alone while the grip closes on it: the
+            // grip centring a piece that lay off (issue 15). Unplanned unless
+            // the piece is held within hold_grace_s.
+            if (by_fingers && !by_other) {
+                if (r.has_pending) record(r.pending);
+                r.pending = e;
+                r.has_pending = true;
+            } else {
+                record(e);
+            }
             r.state = MOVING;
             r.window_t = -1;
         }
@@ -172,6 +196,11 @@ void Monitor::end_step(bool grip_closing, const std::vector<Eigen::Isometry3d> &
 
 void Monitor::finish()
 {
+    for (PieceRest &r : rest_)
+        if (r.has_pending) {
+            r.has_pending = false;
+            record(r.pending);
+        }
     for (int a = 0; a < n_; a++)
         for (int b = 0; b < n_; b++) {
             PairState &s = pairs_[idx(a, b)];

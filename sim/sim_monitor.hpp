@@ -81,6 +81,9 @@ public:
     bool touching(int a, int b) const { return touch_[idx(a, b)] != 0; }
     long robot_contacts() const { return n_robot_contacts_; }
     long piece_moves() const { return n_piece_moves_; }
+    // Resting pieces the fingers moved while closing on them (the grip centring
+    // a piece that lay off; not unplanned, see end_step).
+    long grip_centring_moves() const { return n_grip_centring_; }
     long unplanned_total() const { return n_robot_contacts_ + n_piece_moves_; }
     const std::vector<Episode> &episodes() const { return episodes_; }
     const std::string &name(int body) const { return names_[body]; }
@@ -100,6 +103,8 @@ private:
         double window_t = -1;        // start of the current quiet window, -1 when none [s]
         Eigen::Isometry3d window_pose = Eigen::Isometry3d::Identity();  // pose then
         Eigen::Isometry3d rest_pose = Eigen::Isometry3d::Identity();
+        bool has_pending = false;    // a move by the fingers alone, waiting hold_grace_s for the hold
+        Episode pending{};
     };
     size_t idx(int a, int b) const { return (size_t)a * (size_t)n_ + (size_t)b; }
     void record(const Episode &e);
@@ -120,7 +125,7 @@ private:
     std::vector<Episode> episodes_;
     int held_piece_ = -1;
     double t_ = 0;
-    long n_robot_contacts_ = 0, n_piece_moves_ = 0;
+    long n_robot_contacts_ = 0, n_piece_moves_ = 0, n_grip_centring_ = 0;
 };
 
 }  // namespace sim

@@ -116,6 +116,7 @@ std::string report_json(World &w, const ReportInfo &info)
     o += "  \"unplanned_contacts\": " + std::to_string(m.unplanned_total()) + ",\n";
     o += "  \"unplanned_robot_contacts\": " + std::to_string(m.robot_contacts()) + ",\n";
     o += "  \"unplanned_piece_motions\": " + std::to_string(m.piece_moves()) + ",\n";
+    o += "  \"grip_centring_moves\": " + std::to_string(m.grip_centring_moves()) + ",\n";
     std::string eps;
     for (size_t k = 0; k < m.episodes().size(); k++) {
         const Episode &e = m.episodes()[k];

@@ -112,6 +112,50 @@ static void turned_piece_case()
     tap_end();
 }
 
+// A piece lying 2 mm off the closing centre: the first finger pushes it to
+// the centre before both hold it. That move is the grip correcting the pose
+// error, counted as grip_centring_moves, not as an unplanned piece motion;
+// a piece the fingers push and never hold stays unplanned (sim_monitor.cpp).
+static void centring_case()
+{
+    tap_begin("the grip centring a piece 2 mm off is not an unplanned motion; a push without a hold is");
+    const Eigen::Vector3d start{-0.18, -0.45, 0.015};
+    const double approach = 0.08, off_m = 0.002;
+    for (int hold = 1; hold >= 0; hold--) {
+        scene::Scene sc = scene_with_home('L', start, start + Eigen::Vector3d(0.03, 0, approach));
+        sc.pieces[0].start.translation().y() += off_m;  // the truth 2 mm along the closing axis
+        sim::WorldParams wp;
+        sim::World w(sc, wp, 0.06);
+        Driver d(w);
+        d.hold(0.3);
+        const Eigen::Vector3d g = start + Eigen::Vector3d(0.03, 0, 0);  // where the plan grasps
+        const double y0 = w.piece_pose(0).translation().y();
+        d.line(grasp_pose(g + Eigen::Vector3d(0, 0, approach)), g, 1.6);
+        d.hold(0.1);
+        // hold = 0: the fingers stop short of a hold (wider than the piece) after pushing it.
+        w.set_gripper_setpoint(hold ? 0.026 : 0.0305, 0.0, 0.0, 20.0);
+        d.hold(0.6);
+        const double moved = std::fabs(w.piece_pose(0).translation().y() - y0);
+        const sim::Monitor &m = w.monitor();
+        printf("# hold %d: piece moved %.3f mm by the fingers; unplanned motions %ld, grip centring %ld, held %d\n", hold,
+               moved * 1e3, m.piece_moves(), m.grip_centring_moves(), w.gripper().held_piece);
+        CHECK(moved > 1e-3, "hold %d: the piece moved only %.3f mm (the case needs a push)", hold, moved * 1e3);
+        if (hold) {
+            CHECK(w.gripper().held_piece == 0 && std::fabs(moved - off_m) < 3e-4, "held %d, centred by %.3f mm (2)",
+                  w.gripper().held_piece, moved * 1e3);
+            CHECK(m.piece_moves() == 0 && m.grip_centring_moves() == 1, "unplanned %ld, centring %ld",
+                  m.piece_moves(), m.grip_centring_moves());
+        } else {
+            w.set_gripper_setpoint(0.06, 0.0, 0.0, 20.0);
+            d.hold(0.5);
+            CHECK(w.gripper().held_piece < 0 && m.piece_moves() == 1 && m.grip_centring_moves() == 0,
+                  "push without a hold: held %d, unplanned %ld, centring %ld", w.gripper().held_piece, m.piece_moves(),
+                  m.grip_centring_moves());
+        }
+    }
+    tap_end();
+}
+
 // States fed directly: the rules of each bit.
 static void rules_case()
 {
@@ -163,6 +207,7 @@ static void rules_case()
 int main()
 {
     turned_piece_case();
+    centring_case();
     rules_case();
     return tap_done();
 }
