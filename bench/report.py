@@ -6,6 +6,7 @@ from benchlib import PAPER_MEANS, PAPER_TABLE2, REPO, TARGETS, fmt, loadavg, mac
 from run_planner import SHARE_KEYS, planner_summary
 from run_e2e import NATIVE_LINK, normalize_e2e
 from report_exec import exec_report
+from run_robust import robust_md
 
 
 def report(cfg, sections, before_sections):
@@ -55,6 +56,9 @@ def report_md(cfg, sections, before_map, before_dates):
     md_x, table_x = e2e_md(cfg, X)
     md += md_x
     table += table_x
+    md_r, table_r = robust_md(sections.get("robust"))
+    md += md_r
+    table += table_r
     md += targets_md(table, before_map, before_dates)
     md += reproduce_md(cfg)
     return md, table

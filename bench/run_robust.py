@@ -1,0 +1,258 @@
+#!/usr/bin/env python3
+"""Robustness (issue 15): physics success against start-pose error. Each scene
+is planned per seed (build/bin/planner --seed N) on the scene as written; the
+plan is then replayed natively (tools/dev/replay_local.py, lockstep) against a
+sim whose truth is off by up to E mm and E deg per piece (sim --perturb-starts
+E E --seed N), for each error E. A run succeeds when the executive ends DONE
+and every piece is within 2 mm / 2 deg of its goal with no unplanned contact.
+
+    python3 bench/run_robust.py [--scenes S.yaml ...] [--seeds 1 2 3] [--errors 0 1 2]
+                                [--out DIR] [--sim-arg ARG ...] [--planner-arg ARG ...]
+
+Also the `robust` section of make bench (bench_robust). Failures are
+classified by the first that applies (FAIL_CLASSES):
+  plan_failed      the planner found no plan (or refused the tolerance: exit 3)
+  grasp_timeout    the executive's "not reached nor stalled" grip fault
+  exec_fault       any other executive fault (the text is kept)
+  pad_contact      a robot_contact episode (fingers, pads, palm on a piece or the table)
+  push             a piece_moved episode (a piece nobody held moved: pushed at placement)
+  drop             a piece ends more than DROP_M from its goal or still held / not at rest
+  off_goal         a piece ends beyond 2 mm / 2 deg (and none of the above)
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+FORMATIONS = ["formation%d" % i for i in range(1, 6)]
+FAIL_CLASSES = ["plan_failed", "grasp_timeout", "exec_fault", "pad_contact", "push", "drop", "off_goal"]
+BOUND_M, BOUND_DEG = 0.002, 2.0   # the assembly bound of replay_local.py and the issue
+DROP_M = 0.010                    # a piece this far off its goal was lost on the way, not misplaced [m]
+REPLAY_CAP_S = 300                # a replay longer than this is stopped [s of wall time]
+
+
+def classify(rc_exec, exec_log, report):
+    """(ok, class, detail) of one replay."""
+    fault = ""
+    for line in exec_log.splitlines():
+        if "FAULT" in line or "fault" in line:
+            fault = fault or line.strip()
+    if "not reached nor stalled" in exec_log:
+        return False, "grasp_timeout", fault
+    if rc_exec != 0 or report is None:
+        return False, "exec_fault", fault or "executive exit %s" % rc_exec
+    eps = report.get("episodes", [])
+    robot = [e for e in eps if e.get("kind") == "robot_contact"]
+    if robot:
+        return False, "pad_contact", " ".join(robot[0].get("bodies", []))
+    if any(e.get("kind") == "piece_moved" for e in eps):
+        e = next(e for e in eps if e.get("kind") == "piece_moved")
+        return False, "push", "%s at %.1f s" % (" ".join(e.get("bodies", [])), e.get("t_s", 0))
+    for p in report.get("pieces", []):
+        if p["position_error_m"] > DROP_M or p.get("held_at_end") or not p.get("at_rest", True):
+            return False, "drop", "piece %s %.1f mm" % (p["piece"], p["position_error_m"] * 1e3)
+    for p in report.get("pieces", []):
+        if p["position_error_m"] > BOUND_M or p["orientation_error_deg"] > BOUND_DEG:
+            return False, "off_goal", "piece %s %.2f mm %.2f deg" % (
+                p["piece"], p["position_error_m"] * 1e3, p["orientation_error_deg"])
+    if report.get("unplanned_contacts", 0):
+        return False, "push", "%d unplanned contacts" % report["unplanned_contacts"]
+    return True, "", ""
+
+
+def snapshot(build, out):
+    """Copies of the three programs under OUT/bin, so that a rebuild while a
+    sweep runs does not mix versions; returns OUT (the BUILD replay_local takes)."""
+    os.makedirs(os.path.join(out, "bin"), exist_ok=True)
+    for prog in ("planner", "sim", "executive"):
+        shutil.copy2(os.path.join(build, "bin", prog), os.path.join(out, "bin", prog))
+    return out
+
+
+def plan(build, scene, seed, out, planner_args):
+    path = os.path.join(out, "%s_s%d.wpf" % (os.path.splitext(os.path.basename(scene))[0], seed))
+    t0 = time.monotonic()
+    r = subprocess.run([os.path.join(build, "bin", "planner"), scene, "-o", path, "--seed", str(seed)] + planner_args,
+                       stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return (path if r.returncode == 0 else None), time.monotonic() - t0, r.returncode, r.stderr.strip()[-300:]
+
+
+def read_text(path):
+    try:
+        with open(path) as f:
+            return f.read()
+    except OSError:
+        return ""
+
+
+def replay(build, scene, plan_path, err, seed, out, sim_args, resume=False):
+    d = os.path.join(out, "%s_s%d_e%g" % (os.path.basename(plan_path)[:-4], seed, err))
+    cmd = [sys.executable, os.path.join(REPO, "tools", "dev", "replay_local.py"), scene, plan_path, "--out", d,
+           "--no-html", "--no-verify"]
+    for a in ["--perturb-starts", str(err), str(err), "--seed", str(seed)] + sim_args:
+        cmd.append("--sim-arg=" + a)
+    try:
+        if not (resume and os.path.exists(os.path.join(d, "status"))):
+            subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=REPLAY_CAP_S,
+                           env=dict(os.environ, BUILD=build))
+    except subprocess.TimeoutExpired:
+        return False, "exec_fault", "replay over %d s" % REPLAY_CAP_S, d
+    st = dict(ln.strip().split("=", 1) for ln in read_text(os.path.join(d, "status")).splitlines() if "=" in ln)
+    exec_log = read_text(os.path.join(d, "executive.log"))
+    try:
+        report = json.load(open(os.path.join(d, "report.json")))
+    except (OSError, ValueError):
+        report = None
+    ok, cls, detail = classify(int(st.get("executive", "1") or 1), exec_log, report)
+    return ok, cls, detail, d
+
+
+def sweep(build, scenes, seeds, errors, out, sim_args=(), planner_args=(), log=print, resume=False):
+    """resume: keep the programs under OUT/bin and every replay that has ended (OUT/.../status)."""
+    os.makedirs(out, exist_ok=True)
+    build = out if resume and os.path.exists(os.path.join(out, "bin", "sim")) else snapshot(build, out)
+    runs, plans, made = [], [], {}
+    for scene in scenes:
+        for seed in seeds:
+            p, t, rc, why = plan(build, scene, seed, out, list(planner_args))
+            made[(scene, seed)] = (p, rc, why)
+            plans.append({"scene": os.path.basename(scene), "seed": seed, "plan_s": t, "rc": rc, "why": why})
+    # Error level by error level: a sweep cut short has whole levels.
+    for err in errors:
+        for scene in scenes:
+            for seed in seeds:
+                p, rc, why = made[(scene, seed)]
+                if p is None:
+                    ok, cls, detail, d = False, "plan_failed", "planner exit %d: %s" % (rc, why), ""
+                else:
+                    ok, cls, detail, d = replay(build, scene, p, err, seed, out, list(sim_args), resume)
+                runs.append({"scene": os.path.basename(scene), "seed": seed, "error": err, "ok": ok,
+                             "class": cls, "detail": detail, "dir": d})
+                log("robust: %s seed %d error %g: %s %s" % (os.path.basename(scene), seed, err,
+                                                          "ok" if ok else cls, detail))
+    return {"runs": runs, "plans": plans, "errors": list(errors), "seeds": list(seeds),
+            "scenes": [os.path.basename(s) for s in scenes], "sim_args": list(sim_args),
+            "planner_args": list(planner_args)}
+
+
+def summary(res):
+    """{error: (ok, n, {class: count})}"""
+    out = {}
+    for r in res["runs"]:
+        ok, n, cl = out.get(r["error"], (0, 0, {}))
+        if not r["ok"]:
+            cl[r["class"]] = cl.get(r["class"], 0) + 1
+        out[r["error"]] = (ok + (1 if r["ok"] else 0), n + 1, cl)
+    return out
+
+
+def table(res):
+    rows = ["| start error (mm = deg) | success | " + " | ".join(FAIL_CLASSES) + " |",
+            "|---|---|" + "---|" * len(FAIL_CLASSES)]
+    for err, (ok, n, cl) in sorted(summary(res).items()):
+        rows.append("| %g | %d/%d (%.0f %%) | " % (err, ok, n, 100.0 * ok / n) +
+                    " | ".join(str(cl.get(c, 0)) for c in FAIL_CLASSES) + " |")
+    return "\n".join(rows)
+
+
+# ------------------------------------------------------------ make bench
+def generated_scenes(cfg, n, out):
+    """n scenes from tools/scenegen (kinds in turn, seeds 1..), written under out."""
+    kinds = ["random-structure", "new-starts", "moved", "cube"]
+    paths = []
+    for i in range(n):
+        kind = kinds[i % len(kinds)]
+        path = os.path.join(out, "gen_%s_%d.yaml" % (kind, i + 1))
+        cmd = [sys.executable, os.path.join(REPO, "tools", "scenegen", "scenegen.py"), kind, "--seed", str(i + 1),
+               "-o", path] + (["--formation", str(1 + i % 5)] if kind in ("new-starts", "moved") else [])
+        if subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE).returncode == 0:
+            paths.append(path)
+    return paths
+
+
+def bench_robust(cfg):
+    """Section 5 of make bench: success against start error (see the module doc).
+    BENCH_ROBUST_ERRORS (mm = deg), BENCH_ROBUST_SEEDS (count), BENCH_ROBUST_GENERATED
+    (generated scenes); quick: formation3, seed 1, errors 0 and 2, none generated."""
+    env = os.environ.get
+    q = cfg.quick
+    errors = [float(x) for x in (env("BENCH_ROBUST_ERRORS") or ("0 2" if q else "0 0.5 1 2 3 5")).split()]
+    seeds = list(range(1, int(env("BENCH_ROBUST_SEEDS") or (1 if q else 3)) + 1))
+    forms = ["formation3"] if q else cfg.formations
+    out = os.path.join(cfg.work, "robust")
+    os.makedirs(out, exist_ok=True)
+    scenes = [os.path.join(REPO, "scenes", f + ".yaml") for f in forms]
+    scenes += generated_scenes(cfg, int(env("BENCH_ROBUST_GENERATED") or (0 if q else 4)), out)
+    res = sweep(cfg.build, scenes, seeds, errors, out, log=lambda m: print(m, file=sys.stderr, flush=True))
+    res["cmd"] = ("python3 bench/run_robust.py --scenes %s --seeds %s --errors %s" % (
+        " ".join(os.path.relpath(x, REPO) for x in scenes), " ".join(map(str, seeds)), " ".join("%g" % e for e in errors)))
+    return res
+
+
+def plot_robust(cfg, res):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    sm = sorted(summary(res).items())
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot([e for e, _ in sm], [100.0 * ok / n for _, (ok, n, _) in sm], "o-", label="all runs")
+    for e, (ok, n, _) in sm:
+        ax.annotate("%d/%d" % (ok, n), (e, 100.0 * ok / n), textcoords="offset points", xytext=(0, 6),
+                    ha="center", fontsize=7)
+    ax.axhline(95, color="grey", ls=":", lw=1, label="target at 2 mm: 95 %")
+    ax.set_xlabel("start error: up to E mm and E deg per piece")
+    ax.set_ylabel("assembled within 2 mm / 2 deg, no contact [%]")
+    ax.set_ylim(-5, 105)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(cfg.out, "robust_success.png"), dpi=110)
+    plt.close(fig)
+
+
+def robust_md(R):
+    md = ["## 5. Robustness: success against start error (issue 15)", ""]
+    if not R:
+        return md + ["Not run in this invocation.", ""], []
+    md += ["Each scene planned per seed on the scene as written (default `--pose-tolerance`), then replayed "
+           "natively (`tools/dev/replay_local.py`, lockstep) against a sim whose pieces start up to E mm and E deg "
+           "off (`sim --perturb-starts E E --seed N`). Success: DONE, every piece within 2 mm / 2 deg, no "
+           "unplanned contact. Failure classes in order (`bench/run_robust.py`): plan_failed, grasp_timeout, "
+           "exec_fault, pad_contact (a robot body on a piece or the table), push (a piece nobody held moved), "
+           "drop, off_goal.", "", "Scenes: %s; seeds %s." % (", ".join(R["scenes"]), R["seeds"]),
+           "", table(R), "", "![success vs start error](robust_success.png)", "",
+           "Command: `%s`" % R.get("cmd", ""), ""]
+    rows = []
+    for e, (ok, n, _) in sorted(summary(R).items()):
+        if e in (0, 2):
+            rows.append(("robustness: success at %g mm / %g deg" % (e, e), "%d/%d" % (ok, n),
+                         "100 %" if e == 0 else ">= 95 %", ok == n if e == 0 else ok >= 0.95 * n))
+    return md, rows
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--scenes", nargs="+", default=[os.path.join(REPO, "scenes", f + ".yaml") for f in FORMATIONS])
+    ap.add_argument("--seeds", nargs="+", type=int, default=[1, 2, 3])
+    ap.add_argument("--errors", nargs="+", type=float, default=[0, 1, 2])
+    ap.add_argument("--out", default=os.path.join(REPO, "build", "robust"))
+    ap.add_argument("--build", default=os.path.join(REPO, "build"))
+    ap.add_argument("--sim-arg", action="append", default=[])
+    ap.add_argument("--planner-arg", action="append", default=[])
+    ap.add_argument("--resume", action="store_true", help="keep OUT/bin and the replays that have ended")
+    a = ap.parse_args()
+    res = sweep(a.build, [os.path.abspath(s) for s in a.scenes], a.seeds, a.errors, os.path.abspath(a.out),
+                a.sim_arg, a.planner_arg, log=lambda m: print(m, flush=True), resume=a.resume)
+    res["cmd"] = " ".join(["python3", "bench/run_robust.py"] + [
+        os.path.relpath(x, REPO) if os.path.isabs(x) and x.startswith(REPO) else x for x in sys.argv[1:]])
+    with open(os.path.join(a.out, "robust.json"), "w") as f:   # bench/data/robust.json's format
+        json.dump(res, f, indent=1)
+    print(table(res))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
