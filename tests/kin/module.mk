@@ -2,7 +2,7 @@
 # program each, sharing the reference math of tests/kin/kin_test_util.h;
 # test_so3: common/kin/so3, the rotation log/exp near 0 and pi, the 6x6 solve.
 KIN_TEST_DIR   := $(BIN)/tests/kin
-KIN_TEST_NAMES := test_kin test_kin_gripper test_kin_shapes test_soma test_so3
+KIN_TEST_NAMES := test_kin test_kin_gripper test_kin_shapes test_soma test_so3 test_grasp_limits
 KIN_TEST_BINS  := $(patsubst %,$(KIN_TEST_DIR)/%,$(KIN_TEST_NAMES))
 
 $(call objs,$(patsubst %,tests/kin/%.c,$(KIN_TEST_NAMES))): EXTRA_CPPFLAGS := -Itests
