@@ -15,6 +15,7 @@
 extern "C" {
 #include "can/ur5e_can.h"
 }
+#include "kin/grasp_limits.h"
 #include "sim/sim_grip_status.hpp"
 #include "sim/sim_world.hpp"
 #include "sim_test_drive.hpp"
@@ -156,6 +157,61 @@ static void centring_case()
     tap_end();
 }
 
+// Held-piece slip against common/kin/grasp_limits (issue 16 section 3), in
+// the physics: the L held across its cell (1,0,0) from above (its centre of
+// mass 7.5 mm from the pads' centre across the closing axis, the lever),
+// lifted, then the squeeze lowered step by step. The model's force to hold
+// still (a = 0) with the pad patch's uniform-pressure torsion radius and the
+// safety factor must hold it; well below the model without safety factor it
+// must slip (else the model says nothing about the sim).
+static void slip_case()
+{
+    tap_begin("held-piece slip: the grasp_limits force holds, half its no-margin value slips");
+    const Eigen::Vector3d start{-0.18, -0.45, 0.015};
+    const double approach = 0.08;
+    const sim::WorldParams wp0;
+    scene::Scene sc0 = scene_with_home('L', start, start + Eigen::Vector3d(0.03, 0, approach));
+    const gripper_params_t &gp = sc0.gripper;
+    const double pad_side = std::min(gp.finger_width_m, 2.0 * gp.tip_beyond_tcp_m) / std::sqrt(2.0);
+    grasp_load_t load;
+    load.mu = wp0.contact_mu;
+    load.grip_force_n = 1.0;
+    load.mass_kg = 4 * std::pow(sc0.cube, 3) * wp0.piece_density_kg_m3;
+    load.lever_m = 0.25 * sc0.cube;  // COM (0.75, 0.25, 0) cells, gripped cell (1, 0, 0), closing along y
+    load.pad_radius_m = grasp_pad_torsion_radius_m(pad_side, pad_side);
+    load.safety_factor = GRASP_SAFETY_FACTOR;
+    const double f_safe = grasp_force_needed_n(&load, 0.0);
+    load.safety_factor = 1.0;
+    const double f_edge = grasp_force_needed_n(&load, 0.0);
+    const double forces[2] = {f_safe, 0.5 * f_edge};
+    double turn_deg[2] = {0, 0};
+    for (int k = 0; k < 2; k++) {
+        scene::Scene sc = sc0;
+        sim::World w(sc, wp0, 0.06);
+        Driver d(w);
+        d.hold(0.3);
+        const Eigen::Vector3d g = w.piece_pose(0) * Eigen::Vector3d(0.03, 0, 0);
+        d.line(grasp_pose(g + Eigen::Vector3d(0, 0, approach)), g, 1.6);
+        d.hold(0.1);
+        w.set_gripper_setpoint(0.0, 0.0, 0.0, 20.0);
+        d.hold(0.5);
+        d.line(grasp_pose(g), g + Eigen::Vector3d(0, 0, 0.05), 1.0);
+        d.hold(0.2);
+        const Eigen::Isometry3d T0 = w.tcp_pose().inverse() * w.piece_pose(0);
+        w.set_gripper_setpoint(0.0, 0.0, 0.0, forces[k]);
+        d.hold(1.0);
+        const Eigen::Isometry3d T1 = w.tcp_pose().inverse() * w.piece_pose(0);
+        turn_deg[k] = Eigen::AngleAxisd(T0.linear().transpose() * T1.linear()).angle() * 180 / M_PI;
+    }
+    printf("# L (%.1f g, lever %.1f mm, pad %.1f mm, rho %.2f mm): holds still from %.3f N (SF 1), %.3f N (SF %.0f); "
+           "turned in the grip %.3f deg at %.3f N, %.3f deg at %.3f N\n",
+           load.mass_kg * 1e3, load.lever_m * 1e3, pad_side * 1e3, load.pad_radius_m * 1e3, f_edge, f_safe,
+           GRASP_SAFETY_FACTOR, turn_deg[0], forces[0], turn_deg[1], forces[1]);
+    CHECK(turn_deg[0] < 0.1, "at the model's safe force %.3f N the piece turned %.3f deg", forces[0], turn_deg[0]);
+    CHECK(turn_deg[1] > 1.0, "at %.3f N (half the no-margin force) it turned only %.3f deg", forces[1], turn_deg[1]);
+    tap_end();
+}
+
 // States fed directly: the rules of each bit.
 static void rules_case()
 {
@@ -208,6 +264,7 @@ int main()
 {
     turned_piece_case();
     centring_case();
+    slip_case();
     rules_case();
     return tap_done();
 }
