@@ -407,7 +407,7 @@ def targets_md(table, before_map, before_dates):
     """Section 5: the targets table with its before column."""
     md = []
     # ---------------- targets
-    md += ["## 5. Targets", "", "Targets of issue 5 against the figures above (the load average is beside each "
+    md += ["## 6. Targets", "", "Targets of issue 5 against the figures above (the load average is beside each "
            "figure in its section). *Before* = the first full run of each section recorded in bench/data/before/ "
            "(%s); *after* = this run. Until the owners profile, optimise and re-run `make bench`, both columns "
            "come from the harness's first runs and are the same where the section has been run once." % (
@@ -424,7 +424,9 @@ def reproduce_md(cfg):
     md += ["## Reproduce", "", "```",
            "make bench                      # full: 5 formations x 20 seeds x 2, 60 s at 500 Hz and 1 kHz, ...",
            "make bench BENCH_QUICK=1        # quick",
-           "make bench BENCH_ONLY=exec      # one section (planner, exec, sim, e2e); RESULTS.md keeps the others",
+           "make bench BENCH_ONLY=exec      # one section (planner, exec, sim, e2e, robust); RESULTS.md keeps the others",
+           "make bench BENCH_ONLY=robust BENCH_ROBUST_SEEDS=3 BENCH_ROBUST_ERRORS='0 1 2' BENCH_ROBUST_GENERATED=0",
+           "python3 bench/run_robust.py --seeds 1 2 3 --errors 0 1 2 --out /tmp/robust   # the same sweep alone",
            "make bench BENCH_ONLY=exec BENCH_EXEC_CHUNK_S=0   # section 2 with whole replays instead of 10 s chunks",
            "# single pieces:",
            "build/bin/planner scenes/formation1.yaml -o /tmp/p.wpf --seed 1 --time-limit %g --algorithm paper"

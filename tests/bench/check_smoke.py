@@ -231,7 +231,7 @@ def run_all(build, scratch, out):
     md_path = os.path.join(out, "RESULTS.md")
     md = open(md_path).read() if os.path.exists(md_path) else ""
     heads = ["## Machine", "## 1. Planner", "## 2. Executive loop", "## 3. Simulation", "## 4. End to end",
-             "## 5. Targets", "## Reproduce", "Table 2", "load"]
+             "## 5. Robustness", "## 6. Targets", "## Reproduce", "Table 2", "load"]
     missing = [h for h in heads if h not in md]
     check(md and not missing, "RESULTS.md written with every section", "missing %s" % missing)
     check("| figure | before | after (this run) | target | met (after) |" in md and "figure" in res.stdout,
