@@ -14,8 +14,8 @@ classified by the first that applies (FAIL_CLASSES):
   plan_failed      the planner found no plan (or refused the tolerance: exit 3)
   grasp_timeout    the executive's "not reached nor stalled" grip fault
   exec_fault       any other executive fault (the text is kept)
-  pad_contact      a robot_contact episode (fingers, pads, palm on a piece or the table)
-  push             a piece_moved episode (a piece nobody held moved: pushed at placement)
+  pad_contact      the first unplanned episode is a robot_contact (fingers, pads, palm on a piece or the table)
+  push             ... is a piece_moved (a piece nobody held moved: pushed at placement)
   drop             a piece ends more than DROP_M from its goal or still held / not at rest
   off_goal         a piece ends beyond 2 mm / 2 deg (and none of the above)
 """
@@ -45,13 +45,14 @@ def classify(rc_exec, exec_log, report):
         return False, "grasp_timeout", fault
     if rc_exec != 0 or report is None:
         return False, "exec_fault", fault or "executive exit %s" % rc_exec
-    eps = report.get("episodes", [])
-    robot = [e for e in eps if e.get("kind") == "robot_contact"]
-    if robot:
-        return False, "pad_contact", " ".join(robot[0].get("bodies", []))
-    if any(e.get("kind") == "piece_moved" for e in eps):
-        e = next(e for e in eps if e.get("kind") == "piece_moved")
-        return False, "push", "%s at %.1f s" % (" ".join(e.get("bodies", [])), e.get("t_s", 0))
+    # The first unplanned episode is the cause (a pushed piece makes later contacts).
+    eps = sorted(report.get("episodes", []), key=lambda e: e.get("t_start_s", e.get("t_s", 0.0)))
+    if eps:
+        e = eps[0]
+        if e.get("kind") == "robot_contact":
+            return False, "pad_contact", "%s at %.1f s" % (" ".join(e.get("bodies", [])), e.get("t_start_s", 0))
+        return False, "push", "%s at %.1f s, touching %s" % (" ".join(e.get("bodies", [])), e.get("t_start_s", e.get("t_s", 0)),
+                                                            " ".join(e.get("touching", [])))
     for p in report.get("pieces", []):
         if p["position_error_m"] > DROP_M or p.get("held_at_end") or not p.get("at_rest", True):
             return False, "drop", "piece %s %.1f mm" % (p["piece"], p["position_error_m"] * 1e3)
