@@ -25,3 +25,6 @@ TESTS += tests/planner/test_dump_task.py
 # piece, a cube whose first order fails, determinism.
 TESTS += tests/planner/test_certificate.py
 
+# planner --pose-tolerance: the clearance computed here, the formations still
+# planned and checked, exit 3 for a tolerance the hand cannot keep.
+TESTS += tests/planner/test_pose_tolerance.py
