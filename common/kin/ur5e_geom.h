@@ -43,28 +43,24 @@
 #define UR5E_GEOM_H
 
 #include "kin/ur5e_kin.h"
+#include "kin/ur_model.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-#define UR5E_SHAPE_CAPSULE 1
-#define UR5E_SHAPE_BOX     2
+/* The UR5e instance of ur_model.h's shapes and inertials (table UR_MODEL_UR5E). */
+#define UR5E_SHAPE_CAPSULE UR_SHAPE_CAPSULE
+#define UR5E_SHAPE_BOX     UR_SHAPE_BOX
 
-#define UR5E_MAX_SHAPES 12   /* capacity of every shape array below */
+#define UR5E_MAX_SHAPES UR_MAX_SHAPES   /* capacity of every shape array below */
 
-typedef struct {
-    int link;               /* DH frame the shape is fixed to, 0 (base) .. 6 (flange) */
-    int kind;               /* UR5E_SHAPE_CAPSULE or UR5E_SHAPE_BOX */
-    double T_link_shape[16];/* shape frame in the link frame, row-major 4x4 [m] */
-    double radius_m;        /* capsule radius [m] (0 for a box) */
-    double length_m;        /* capsule segment length between cap centres [m] (0 for a box) */
-    double size_m[3];       /* box full edge lengths along shape x, y, z [m] (0 for a capsule) */
-    const char *name;       /* short name for messages, e.g. "upper_arm" */
-} ur5e_shape_t;
+/* One shape (ur_model.h ur_shape_t): link, kind, T_link_shape, radius_m,
+ * length_m, size_m, name. */
+typedef ur_shape_t ur5e_shape_t;
 
 /* Number of shapes actually used (<= UR5E_MAX_SHAPES). */
-extern const int UR5E_NUM_SHAPES;
+#define UR5E_NUM_SHAPES (UR_MODEL_UR5E.num_shapes)
 
 /* Copies the shape table into out[0 .. UR5E_NUM_SHAPES-1]; returns UR5E_NUM_SHAPES. */
 int ur5e_shapes(ur5e_shape_t out[UR5E_MAX_SHAPES]);
@@ -87,12 +83,8 @@ int ur5e_shapes_may_collide(int i, int j);
  * link is 6), so tool-vs-shape-i must be ignored; else 0. */
 int ur5e_shape_touches_flange_tool(int i);
 
-/* Inertial parameters of link 1..6 in its DH frame. */
-typedef struct {
-    double mass_kg;          /* link mass [kg] (UR published) */
-    double com_m[3];         /* centre of mass in the link frame [m] */
-    double inertia_kg_m2[9]; /* inertia about the COM, link-frame axes, row-major 3x3 [kg m^2] */
-} ur5e_inertial_t;
+/* Inertial parameters of link 1..6 in its DH frame (ur_model.h ur_inertial_t). */
+typedef ur_inertial_t ur5e_inertial_t;
 
 /* Fills out for link 1..6; returns 0, or -1 for a link outside 1..6. */
 int ur5e_link_inertial(int link, ur5e_inertial_t *out);

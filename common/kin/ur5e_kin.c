@@ -1,4 +1,5 @@
-/* UR5e kinematics (see ur5e_kin.h). C99, no allocation, no global state.
+/* UR kinematics for every model of ur_model.h, and the UR5e instance of
+ * ur5e_kin.h. C99, no allocation, no global state.
  *
  * IK follows the classic closed form for the UR geometry (joints 2, 3, 4
  * parallel; a planar 2R arm between them): q1 from the wrist point P05,
@@ -14,15 +15,6 @@
 
 #define KIN_PI 3.14159265358979323846
 #define KIN_TWO_PI (2.0 * KIN_PI)
-
-const double UR5E_DH_D[UR5E_DOF]     = {0.1625, 0.0, 0.0, 0.1333, 0.0997, 0.0996};
-const double UR5E_DH_A[UR5E_DOF]     = {0.0, -0.425, -0.3922, 0.0, 0.0, 0.0};
-const double UR5E_DH_ALPHA[UR5E_DOF] = {KIN_PI / 2, 0.0, 0.0, KIN_PI / 2, -KIN_PI / 2, 0.0};
-
-const double UR5E_JOINT_MIN_RAD[UR5E_DOF] = {-KIN_TWO_PI, -KIN_TWO_PI, -KIN_PI,
-                                             -KIN_TWO_PI, -KIN_TWO_PI, -KIN_TWO_PI};
-const double UR5E_JOINT_MAX_RAD[UR5E_DOF] = {KIN_TWO_PI, KIN_TWO_PI, KIN_PI,
-                                             KIN_TWO_PI, KIN_TWO_PI, KIN_TWO_PI};
 
 /* IK tolerances. */
 #define IK_DOMAIN_TOL 1e-9      /* |cos| may exceed 1 by this much from rounding before "unreachable" */
@@ -184,30 +176,30 @@ static void dh_transform(double theta, double d, double a, double alpha, double 
     T[12] = 0; T[13] = 0;       T[14] = 0;       T[15] = 1;
 }
 
-void ur5e_fk_frames(const double q[UR5E_DOF], double frames[UR5E_DOF + 1][16])
+void ur_fk_frames(const ur_model_t *m, const double q[UR_DOF], double frames[UR_DOF + 1][16])
 {
     int i;
     set_identity(frames[0]);
     for (i = 0; i < UR5E_DOF; i++) {
         double Ti[16];
-        dh_transform(q[i], UR5E_DH_D[i], UR5E_DH_A[i], UR5E_DH_ALPHA[i], Ti);
+        dh_transform(q[i], m->dh_d_m[i], m->dh_a_m[i], m->dh_alpha_rad[i], Ti);
         kin_mat_mul(frames[i], Ti, frames[i + 1]);
     }
 }
 
-void ur5e_fk(const double q[UR5E_DOF], double T_base_flange[16])
+void ur_fk(const ur_model_t *m, const double q[UR_DOF], double T_base_flange[16])
 {
     double frames[UR5E_DOF + 1][16];
-    ur5e_fk_frames(q, frames);
+    ur_fk_frames(m, q, frames);
     memcpy(T_base_flange, frames[UR5E_DOF], 16 * sizeof(double));
 }
 
-void ur5e_jacobian(const double q[UR5E_DOF], const double tool_in_flange[16], double J[36])
+void ur_jacobian(const ur_model_t *m, const double q[UR_DOF], const double tool_in_flange[16], double J[36])
 {
     double frames[UR5E_DOF + 1][16];
     double p[3];
     int i;
-    ur5e_fk_frames(q, frames);
+    ur_fk_frames(m, q, frames);
     {
         const double *F = frames[UR5E_DOF];
         double t[3] = {0.0, 0.0, 0.0};
@@ -229,11 +221,11 @@ void ur5e_jacobian(const double q[UR5E_DOF], const double tool_in_flange[16], do
     }
 }
 
-int ur5e_within_limits(const double q[UR5E_DOF])
+int ur_within_limits(const ur_model_t *m, const double q[UR_DOF])
 {
     int i;
     for (i = 0; i < UR5E_DOF; i++)
-        if (!(q[i] >= UR5E_JOINT_MIN_RAD[i] && q[i] <= UR5E_JOINT_MAX_RAD[i])) return 0; /* NaN fails too */
+        if (!(q[i] >= m->q_min_rad[i] && q[i] <= m->q_max_rad[i])) return 0; /* NaN fails too */
     return 1;
 }
 
@@ -283,27 +275,27 @@ static int damped_step(const double J[36], const double e[6], double lambda, dou
 }
 
 /* Pose error of q against T; max of position [m] and angle [rad]. */
-static double ik_residual(const double q[UR5E_DOF], const double T[16])
+static double ik_residual(const ur_model_t *m, const double q[UR5E_DOF], const double T[16])
 {
     double F[16], p, r;
-    ur5e_fk(q, F);
+    ur_fk(m, q, F);
     kin_pose_error(F, T, &p, &r);
     return p > r ? p : r;
 }
 
 /* A few damped Newton steps; keeps the result only if it is better. */
-static void ik_polish(double q[UR5E_DOF], const double T[16])
+static void ik_polish(const ur_model_t *m, double q[UR5E_DOF], const double T[16])
 {
-    double best = ik_residual(q, T);
+    double best = ik_residual(m, q, T);
     int it, i;
     for (it = 0; it < IK_POLISH_ITERS && best > IK_POLISH_TOL; it++) {
         double F[16], J[36], e[6], dq[6], qn[UR5E_DOF], res;
-        ur5e_fk(q, F);
+        ur_fk(m, q, F);
         pose_twist(F, T, e);
-        ur5e_jacobian(q, NULL, J);
+        ur_jacobian(m, q, NULL, J);
         if (damped_step(J, e, 1e-14, dq) != 0) return;
         for (i = 0; i < UR5E_DOF; i++) qn[i] = q[i] + dq[i];
-        res = ik_residual(qn, T);
+        res = ik_residual(m, qn, T);
         if (!(res < best)) return;
         best = res;
         memcpy(q, qn, sizeof qn);
@@ -312,15 +304,15 @@ static void ik_polish(double q[UR5E_DOF], const double T[16])
 
 /* Adds candidate q (wrapped, checked, polished) to sols unless a solution
  * within IK_SAME_SOL_TOL is there already. */
-static void ik_add(double q[UR5E_DOF], const double T[16], double sols[UR5E_MAX_IK_SOLUTIONS][UR5E_DOF], int *n)
+static void ik_add(const ur_model_t *m, double q[UR5E_DOF], const double T[16], double sols[UR5E_MAX_IK_SOLUTIONS][UR5E_DOF], int *n)
 {
     int i, k;
     for (i = 0; i < UR5E_DOF; i++) {
         if (!isfinite(q[i])) return;
         q[i] = wrap_pi(q[i]);
     }
-    if (!(ik_residual(q, T) < IK_ACCEPT_TOL)) return;
-    ik_polish(q, T);
+    if (!(ik_residual(m, q, T) < IK_ACCEPT_TOL)) return;
+    ik_polish(m, q, T);
     for (i = 0; i < UR5E_DOF; i++) q[i] = wrap_pi(q[i]);
     for (k = 0; k < *n; k++) {
         double dmax = 0.0;
@@ -352,10 +344,10 @@ static double wrist_singular_q234(const double X[3], const double Y[3], double c
  * then lies on the boundary of the reachable annulus: elbow stretched or
  * folded). q234 = q234(0) +- q6, and frame 4 sits on a circle of radius d5
  * around the planar wrist point, so the reachable q6 form an interval. */
-static double wrist_singular_q6(const double X[3], const double Y[3], const double p05[3],
+static double wrist_singular_q6(const ur_model_t *m, const double X[3], const double Y[3], const double p05[3],
                                 double c1, double s1, double c5, double q6_hint)
 {
-    const double d1 = UR5E_DH_D[0], a2 = UR5E_DH_A[1], a3 = UR5E_DH_A[2], d5 = UR5E_DH_D[4];
+    const double d1 = m->dh_d_m[0], a2 = m->dh_a_m[1], a3 = m->dh_a_m[2], d5 = m->dh_d_m[4];
     const double lmax = fabs(a2) + fabs(a3), lmin = fabs(fabs(a2) - fabs(a3));
     /* planar wrist point (P05 in frame 1's x-y) */
     const double cu = p05[0] * c1 + p05[1] * s1, cv = p05[2] - d1;
@@ -379,10 +371,11 @@ static double wrist_singular_q6(const double X[3], const double Y[3], const doub
     return q6_hint + slope * wrap_pi(th - th_h);
 }
 
-int ur5e_ik(const double T[16], double q1_hint, double q6_hint, double sols[UR5E_MAX_IK_SOLUTIONS][UR5E_DOF])
+int ur_ik(const ur_model_t *m, const double T[16], double q1_hint, double q6_hint,
+          double sols[UR_MAX_IK_SOLUTIONS][UR_DOF])
 {
-    const double d1 = UR5E_DH_D[0], a2 = UR5E_DH_A[1], a3 = UR5E_DH_A[2];
-    const double d4 = UR5E_DH_D[3], d5 = UR5E_DH_D[4], d6 = UR5E_DH_D[5];
+    const double d1 = m->dh_d_m[0], a2 = m->dh_a_m[1], a3 = m->dh_a_m[2];
+    const double d4 = m->dh_d_m[3], d5 = m->dh_d_m[4], d6 = m->dh_d_m[5];
     /* columns of the flange rotation and its position */
     const double X[3] = {T[0], T[4], T[8]};
     const double Y[3] = {T[1], T[5], T[9]};
@@ -400,7 +393,7 @@ int ur5e_ik(const double T[16], double q1_hint, double q6_hint, double sols[UR5E
     for (i = 0; i < 3; i++) p05[i] = P[i] - d6 * Z[i];
     r = hypot(p05[0], p05[1]);
     if (r < d4 * (1.0 - IK_DOMAIN_TOL)) return 0;
-    (void)q1_hint; /* see ur5e_kin.h: q1 is never undetermined for the UR5e */
+    (void)q1_hint; /* see ur5e_kin.h: q1 is never undetermined for a UR (d4 > 0) */
     {
         double psi = atan2(p05[1], p05[0]);
         /* Near r = d4 the branch angle is ill-conditioned (phi ~ sqrt(r - d4));
@@ -434,7 +427,7 @@ int ur5e_ik(const double T[16], double q1_hint, double q6_hint, double sols[UR5E
             int nq3;
             if (nq5 == 1) {
                 /* Wrist singular: axes 4 and 6 parallel; q6 is free, q2..q4 absorb it. */
-                q6 = wrist_singular_q6(X, Y, p05, c1, s1, cos(q5), q6_hint);
+                q6 = wrist_singular_q6(m, X, Y, p05, c1, s1, cos(q5), q6_hint);
             } else {
                 q6 = (s5 > 0.0) ? atan2(-yz, xz) : atan2(yz, -xz);
             }
@@ -465,18 +458,18 @@ int ur5e_ik(const double T[16], double q1_hint, double q6_hint, double sols[UR5E
                 const double q4 = atan2(s234, c234) - q2 - q3;
                 double q[UR5E_DOF];
                 q[0] = q1; q[1] = q2; q[2] = q3; q[3] = q4; q[4] = q5; q[5] = q6;
-                ik_add(q, T, sols, &n);
+                ik_add(m, q, T, sols, &n);
             }
         }
     }
     return n;
 }
 
-int ur5e_ik_nearest(const double T[16], const double q_ref[UR5E_DOF], double q_out[UR5E_DOF])
+int ur_ik_nearest(const ur_model_t *mdl, const double T[16], const double q_ref[UR_DOF], double q_out[UR_DOF])
 {
     double sols[UR5E_MAX_IK_SOLUTIONS][UR5E_DOF];
     /* hints: keep the reference's wrist-3 angle at a wrist singularity */
-    int n = ur5e_ik(T, q_ref[0], wrap_pi(q_ref[5]), sols);
+    int n = ur_ik(mdl, T, q_ref[0], wrap_pi(q_ref[5]), sols);
     double best = HUGE_VAL;
     int k, i, found = 0;
     for (k = 0; k < n; k++) {
@@ -489,7 +482,7 @@ int ur5e_ik_nearest(const double T[16], const double q_ref[UR5E_DOF], double q_o
             for (m = -2; m <= 2; m++) {
                 double c = sols[k][i] + m * KIN_TWO_PI;
                 double d;
-                if (c < UR5E_JOINT_MIN_RAD[i] || c > UR5E_JOINT_MAX_RAD[i]) continue;
+                if (c < mdl->q_min_rad[i] || c > mdl->q_max_rad[i]) continue;
                 d = fabs(c - q_ref[i]);
                 if (d < bestj) { bestj = d; valj = c; }
             }
@@ -553,4 +546,22 @@ double ur5e_sigma_min(const double J[36])
         }
     double l = sym6_min_eig(JtJ);
     return l > 0.0 ? sqrt(l) : 0.0;
+}
+
+/* ---- the UR5e instance (ur5e_kin.h) ------------------------------------------ */
+
+void ur5e_fk_frames(const double q[UR5E_DOF], double frames[UR5E_DOF + 1][16]) { ur_fk_frames(&UR_MODEL_UR5E, q, frames); }
+void ur5e_fk(const double q[UR5E_DOF], double T[16]) { ur_fk(&UR_MODEL_UR5E, q, T); }
+void ur5e_jacobian(const double q[UR5E_DOF], const double tool_in_flange[16], double J[36])
+{
+    ur_jacobian(&UR_MODEL_UR5E, q, tool_in_flange, J);
+}
+int ur5e_within_limits(const double q[UR5E_DOF]) { return ur_within_limits(&UR_MODEL_UR5E, q); }
+int ur5e_ik(const double T[16], double q1_hint, double q6_hint, double sols[UR5E_MAX_IK_SOLUTIONS][UR5E_DOF])
+{
+    return ur_ik(&UR_MODEL_UR5E, T, q1_hint, q6_hint, sols);
+}
+int ur5e_ik_nearest(const double T[16], const double q_ref[UR5E_DOF], double q_out[UR5E_DOF])
+{
+    return ur_ik_nearest(&UR_MODEL_UR5E, T, q_ref, q_out);
 }

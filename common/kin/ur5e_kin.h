@@ -23,21 +23,24 @@
 extern "C" {
 #endif
 
-#define UR5E_DOF 6
-#define UR5E_MAX_IK_SOLUTIONS 8
+#include "kin/ur_model.h"
+
+/* The UR5e instance of ur_model.h: its table is UR_MODEL_UR5E (ur_models.c). */
+#define UR5E_DOF UR_DOF
+#define UR5E_MAX_IK_SOLUTIONS UR_MAX_IK_SOLUTIONS
 
 /* DH parameters [m], [rad]. */
-extern const double UR5E_DH_D[UR5E_DOF];
-extern const double UR5E_DH_A[UR5E_DOF];
-extern const double UR5E_DH_ALPHA[UR5E_DOF];
+#define UR5E_DH_D     (UR_MODEL_UR5E.dh_d_m)
+#define UR5E_DH_A     (UR_MODEL_UR5E.dh_a_m)
+#define UR5E_DH_ALPHA (UR_MODEL_UR5E.dh_alpha_rad)
 
 /* Joint position limits [rad]: +-2 pi for all joints except the elbow (joint 3, +-pi). */
-extern const double UR5E_JOINT_MIN_RAD[UR5E_DOF];
-extern const double UR5E_JOINT_MAX_RAD[UR5E_DOF];
-/* Joint velocity limit [rad/s], every joint. */
-#define UR5E_JOINT_VEL_LIMIT_RAD_S 3.14159265358979323846
-/* Joint acceleration limit [rad/s^2] used for time parameterisation. */
-#define UR5E_JOINT_ACC_LIMIT_RAD_S2 8.0
+#define UR5E_JOINT_MIN_RAD (UR_MODEL_UR5E.q_min_rad)
+#define UR5E_JOINT_MAX_RAD (UR_MODEL_UR5E.q_max_rad)
+/* Joint velocity limit [rad/s], every joint (pi). */
+#define UR5E_JOINT_VEL_LIMIT_RAD_S (UR_MODEL_UR5E.qd_max_rad_s[0])
+/* Joint acceleration limit [rad/s^2] used for time parameterisation (8). */
+#define UR5E_JOINT_ACC_LIMIT_RAD_S2 (UR_MODEL_UR5E.qdd_max_rad_s2[0])
 
 /* Forward kinematics: flange pose in the base frame. */
 void ur5e_fk(const double q[UR5E_DOF], double T_base_flange[16]);

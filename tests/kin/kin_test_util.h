@@ -93,11 +93,15 @@ static inline void rot_z(double a, double R[9]) { double c = cos(a), s = sin(a);
 /* ---- brute-force numerical IK (independent: FK + finite-difference Jacobian) ---- */
 
 /* Levenberg-Marquardt on the 12-vector (position, R - R_target) from FK alone. */
+/* The model numeric_ik solves for (NULL: the UR5e through ur5e_fk). */
+static const ur_model_t *numeric_ik_model = NULL;
+
 static inline void residual12(const double q[6], const double T[16], double e[12])
 {
     double F[16];
     int r, c;
-    ur5e_fk(q, F);
+    if (numeric_ik_model) ur_fk(numeric_ik_model, q, F);
+    else ur5e_fk(q, F);
     for (r = 0; r < 3; r++) e[r] = F[4 * r + 3] - T[4 * r + 3];
     for (r = 0; r < 3; r++)
         for (c = 0; c < 3; c++) e[3 + 3 * r + c] = 0.5 * (F[4 * r + c] - T[4 * r + c]);

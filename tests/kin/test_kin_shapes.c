@@ -81,21 +81,43 @@ static double shape_clearance(const ur5e_shape_t *A, const double TA[16], const 
     }
 }
 
-static double min_clearance(const double q[6], int *wi, int *wj)
+static double model_min_clearance(const ur_model_t *m, const double q[6], int *wi, int *wj)
 {
     ur5e_shape_t sh[UR5E_MAX_SHAPES];
     double P[UR5E_MAX_SHAPES][16], best = 1e9;
-    int n = ur5e_shapes(sh), i, j;
-    ur5e_shape_poses(q, P);
+    int n = ur_shapes(m, sh), i, j;
+    ur_shape_poses(m, q, P);
     *wi = *wj = -1;
     for (i = 0; i < n; i++)
         for (j = i + 1; j < n; j++) {
             double c;
-            if (!ur5e_shapes_may_collide(i, j)) continue;
+            if (!ur_shapes_may_collide(m, i, j)) continue;
             c = shape_clearance(&sh[i], P[i], &sh[j], P[j]);
             if (c < best) { best = c; *wi = i; *wj = j; }
         }
     return best;
+}
+
+static double min_clearance(const double q[6], int *wi, int *wj) { return model_min_clearance(&UR_MODEL_UR5E, q, wi, wj); }
+
+/* Every model's shapes are free at home and collide folded (its own
+ * |a2| - |a3| brings wrist 1 onto the shoulder). */
+static void test_every_model(void)
+{
+    const double home[6] = {0, -1.5708, 1.5708, -1.5708, -1.5708, 0};
+    const double folded[6] = {0, -1.5708, PI, 0, -1.5708, 0};
+    int k, wi, wj;
+    tap_begin("every_model_home_free_folded_collides");
+    for (k = 0; k < UR_NUM_MODELS; k++) {
+        const ur_model_t *m = ur_model_at(k);
+        double c = model_min_clearance(m, home, &wi, &wj);
+        CHECK(c > 0.0, "%s home: shapes %d and %d intersect (%g)", m->name, wi, wj, c);
+        printf("# %s: home min clearance %.4f m (%s vs %s)\n", m->name, c, wi >= 0 ? m->shapes[wi].name : "",
+               wj >= 0 ? m->shapes[wj].name : "");
+        c = model_min_clearance(m, folded, &wi, &wj);
+        CHECK(c < 0.0, "%s: folded arm not self-colliding (%g)", m->name, c);
+    }
+    tap_end();
 }
 
 static void test_geometry(void)
@@ -208,5 +230,6 @@ static void test_geometry(void)
 int main(void)
 {
     test_geometry();
+    test_every_model();
     return tap_done();
 }
