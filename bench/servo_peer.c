@@ -45,6 +45,7 @@
 #include "can/can_link.h"
 #include "can/ur5e_can.h"
 #include "kin/gripper.h"
+#include "kin/ur_model.h"
 #include "sig/sig_stop.h"
 #include "wpf/wpf.h"
 
@@ -133,6 +134,12 @@ static int send_heartbeats(int fd, const char *spec, peer_t *p)
         if (send_encoded(fd, spec, ur5e_can_encode_heartbeat(&hb, &f), &f, 1, p) != 0) return -1;
     }
     p->hb_seq++;
+    if (p->state == UR5E_CAN_STATE_READY) {
+        /* the arm's model report (CAN_PROTOCOL.md section 5): this peer stands in for a UR5e */
+        ur5e_can_emcy_t id = {.node_id = UR5E_CAN_NODE_ARM, .error_code = UR5E_CAN_EMCY_NO_ERROR,
+                              .node_state = p->state, .detail = UR_MODEL_CODE_UR5E};
+        if (send_encoded(fd, spec, ur5e_can_encode_emcy(&id, &f), &f, 1, p) != 0) return -1;
+    }
     return 0;
 }
 

@@ -114,6 +114,10 @@ static void handle_frame(can_io_t *io, const struct can_frame *f)
         }
         break;
     case UR5E_CAN_MSG_EMCY:
+        /* the arm's model report: NO_ERROR with a nonzero detail (CAN_PROTOCOL.md section 5) */
+        if (m.u.emcy.node_id == UR5E_CAN_NODE_ARM && m.u.emcy.error_code == UR5E_CAN_EMCY_NO_ERROR &&
+            m.u.emcy.detail != 0)
+            io->arm_model_code = m.u.emcy.detail;
         if (m.u.emcy.node_id != UR5E_CAN_NODE_EXECUTIVE && m.u.emcy.error_code != UR5E_CAN_EMCY_NO_ERROR &&
             !io->emcy_pending) {
             io->emcy_pending = 1;

@@ -39,6 +39,7 @@ typedef struct {
     exec_node_t nodes[EXEC_NODE_TABLE_SIZE];       /* from the heartbeats, indexed by node id (supervise.h) */
 
     int emcy_pending;                /* an emergency with a nonzero code arrived */
+    int arm_model_code;              /* the model the arm node reported (ur_model_t code), 0 = none yet */
     ur5e_can_emcy_t emcy;            /* the first such emergency */
 
     /* counters */

@@ -267,9 +267,10 @@ static step_result_t step_grip(exec_core_t *c, const exec_feedback_t *fb, exec_s
 static void hold_setpoint(const exec_core_t *c, exec_setpoint_t *sp)
 {
     double r = 0.0;
-    const double a = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_ACC_LIMIT_RAD_S2 * c->dt;
-    for (int j = 0; j < UR5E_DOF; j++)
+    for (int j = 0; j < UR5E_DOF; j++) {
+        const double a = EXEC_PLAN_LIMIT_FRACTION * c->limits.qdd_max_rad_s2[j] * c->dt;
         if (fabs(c->sp.qd_rad_s[j]) / a > r) r = fabs(c->sp.qd_rad_s[j]) / a;
+    }
     double keep = r <= 1.0 ? 0.0 : 1.0 - 1.0 / r;
     for (int j = 0; j < UR5E_DOF; j++) sp->q_rad[j] = c->sp.q_rad[j] + keep * c->sp.qd_rad_s[j] * c->dt;
     sp->grip_width_m = c->sp.grip_width_m;

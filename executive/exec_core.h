@@ -29,7 +29,10 @@ enum {
     EXEC_FAULT_SINGULARITY = 8,
     EXEC_FAULT_GRIP = 9,
     EXEC_FAULT_CAN_IO = 10,
-    EXEC_FAULT_ABORT = 11
+    EXEC_FAULT_ABORT = 11,
+    /* the arm node reports a model other than the plan's robot, or none
+     * (executive_status_t allows codes above FAULT_ABORT) */
+    EXEC_FAULT_ARM_MODEL = 12
 };
 
 /* Operator commands: the LCM executive_command_t CMD_* values. */

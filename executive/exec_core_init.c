@@ -34,7 +34,7 @@ static int validate_line(exec_core_t *c, const wpf_segment_t *seg, const double 
         double s = (double)i / EXEC_LINE_CHECK_SAMPLES, T_ref[16], tw[6], T_fl[16], q[UR5E_DOF];
         line_ref_eval(&lr, s, 0.0, T_ref, tw);
         kin_mat_mul(T_ref, T_tcp_flange, T_fl);
-        if (ur5e_ik_nearest(T_fl, q_prev, q) != 0) {
+        if (ur_ik_nearest(c->jc.model, T_fl, q_prev, q) != 0) {
             err->line = seg->line;
             err->col = 1;
             snprintf(err->msg, sizeof err->msg,
@@ -106,14 +106,16 @@ int exec_core_init_scaled(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *t
     double T_ft[16];
     wpf_tcp_transform(plan, T_ft);
     jctrl_params_default(&c->jc, T_ft);
+    const ur_model_t *arm = wpf_plan_model(plan);   /* the plan's robot line: limits and kinematics */
+    jctrl_params_set_model(&c->jc, arm);
 
     gripper_params_t gp;
     gripper_params_default(&gp);
     for (int j = 0; j < UR5E_DOF; j++) {
-        c->limits.q_min_rad[j] = UR5E_JOINT_MIN_RAD[j];
-        c->limits.q_max_rad[j] = UR5E_JOINT_MAX_RAD[j];
-        c->limits.qd_max_rad_s[j] = UR5E_JOINT_VEL_LIMIT_RAD_S;
-        c->limits.qdd_max_rad_s2[j] = UR5E_JOINT_ACC_LIMIT_RAD_S2;
+        c->limits.q_min_rad[j] = arm->q_min_rad[j];
+        c->limits.q_max_rad[j] = arm->q_max_rad[j];
+        c->limits.qd_max_rad_s[j] = arm->qd_max_rad_s[j];
+        c->limits.qdd_max_rad_s2[j] = arm->qdd_max_rad_s2[j];
         c->limits.following_max_rad[j] = EXEC_FOLLOWING_BOUND_RAD;
     }
     c->limits.grip_width_max_m = gp.width_max_m;
@@ -123,8 +125,8 @@ int exec_core_init_scaled(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *t
      * played 1/F times slower (q(t) becomes q(F t)). */
     double vmax[UR5E_DOF], amax[UR5E_DOF];
     for (int j = 0; j < UR5E_DOF; j++) {
-        vmax[j] = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_VEL_LIMIT_RAD_S * speed_scale;
-        amax[j] = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_ACC_LIMIT_RAD_S2 * speed_scale * speed_scale;
+        vmax[j] = EXEC_PLAN_LIMIT_FRACTION * arm->qd_max_rad_s[j] * speed_scale;
+        amax[j] = EXEC_PLAN_LIMIT_FRACTION * arm->qdd_max_rad_s2[j] * speed_scale * speed_scale;
     }
     if (traj_plan_build(plan, vmax, amax, traj, err) != 0) return -1;
 

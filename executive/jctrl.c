@@ -45,24 +45,30 @@ void jctrl_params_default(jctrl_params_t *p, const double T_flange_tcp[16])
     p->sigma_damp = EXEC_JC_SIGMA_DAMP;
     p->lambda_max = EXEC_JC_LAMBDA_MAX;
     p->sigma_singular = EXEC_JC_SIGMA_SINGULAR;
-    for (int j = 0; j < UR5E_DOF; j++) {
-        p->qd_max_rad_s[j] = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_VEL_LIMIT_RAD_S;
-        p->qdd_max_rad_s2[j] = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_ACC_LIMIT_RAD_S2;
-    }
     memcpy(p->T_flange_tcp, T_flange_tcp, sizeof p->T_flange_tcp);
+    jctrl_params_set_model(p, &UR_MODEL_UR5E);
+}
+
+void jctrl_params_set_model(jctrl_params_t *p, const ur_model_t *model)
+{
+    p->model = model;
+    for (int j = 0; j < UR5E_DOF; j++) {
+        p->qd_max_rad_s[j] = EXEC_PLAN_LIMIT_FRACTION * model->qd_max_rad_s[j];
+        p->qdd_max_rad_s2[j] = EXEC_PLAN_LIMIT_FRACTION * model->qdd_max_rad_s2[j];
+    }
 }
 
 void jctrl_tcp_pose(const jctrl_params_t *p, const double q[UR5E_DOF], double T_base_tcp[16])
 {
     double T_bf[16];
-    ur5e_fk(q, T_bf);
+    ur_fk(p->model, q, T_bf);
     kin_mat_mul(T_bf, p->T_flange_tcp, T_base_tcp);
 }
 
 double jctrl_sigma_min(const jctrl_params_t *p, const double q[UR5E_DOF])
 {
     double J[36];
-    ur5e_jacobian(q, p->T_flange_tcp, J);
+    ur_jacobian(p->model, q, p->T_flange_tcp, J);
     return ur5e_sigma_min(J);
 }
 
@@ -79,7 +85,7 @@ int jctrl_step(const jctrl_params_t *p, const double q_meas[UR5E_DOF], const dou
 
     double T_meas[16], J[36];
     jctrl_tcp_pose(p, q_meas, T_meas);
-    ur5e_jacobian(q_meas, p->T_flange_tcp, J);
+    ur_jacobian(p->model, q_meas, p->T_flange_tcp, J);
 
     double e_pos[3] = {T_ref[3] - T_meas[3], T_ref[7] - T_meas[7], T_ref[11] - T_meas[11]};
     double e_rot[3];

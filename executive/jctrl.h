@@ -16,6 +16,7 @@ typedef struct {
     double qd_max_rad_s[UR5E_DOF];    /* joint velocity limit of the output [rad/s] */
     double qdd_max_rad_s2[UR5E_DOF];  /* joint acceleration limit of the output [rad/s^2] */
     double T_flange_tcp[16];      /* the plan's TCP in the flange frame */
+    const ur_model_t *model;      /* the arm's kinematics (the plan's robot) */
 } jctrl_params_t;
 
 typedef struct {
@@ -30,8 +31,10 @@ typedef struct {
 #define JCTRL_SINGULAR  1   /* sigma_min < sigma_singular: output is zero velocity change (hold), report it */
 #define JCTRL_EINVAL   -1   /* non-finite input */
 
-/* Fill the parameters with the executive's defaults (exec_limits.h). */
+/* Fill the parameters with the executive's defaults (exec_limits.h), for the UR5e. */
 void jctrl_params_default(jctrl_params_t *p, const double T_flange_tcp[16]);
+/* The arm model and its joint limits (times EXEC_PLAN_LIMIT_FRACTION). */
+void jctrl_params_set_model(jctrl_params_t *p, const ur_model_t *model);
 
 /* One controller step: joint velocity qd_out [rad/s] that drives the TCP of
  * q_meas towards T_ref (base frame) with feed-forward twist twist_ref

@@ -263,6 +263,14 @@ static void supervise_tick(run_ctx_t *c, int64_t now_ns)
     c->can.emcy_pending = 0;
     if (supervise_feedback(&c->sup, c->fb.fresh, fsm_is_terminal(c->core.fsm.state), &f)) apply_fault(c, &f);
     if (c->sup.started || c->core.fsm.state != FSM_INIT) return;
+    switch (supervise_arm_model(&c->sup, now_ns, c->can.arm_model_code, wpf_plan_model(&c->plan), &f)) {
+    case SUP_START_WAIT: return;
+    case SUP_START_TIMEOUT:
+        note(c, stderr, "executive: %s", f.text);
+        apply_fault(c, &f);   /* INIT -> FAULT: nothing was commanded, nothing to hold */
+        return;
+    default: break;
+    }
     char why[128];
     switch (supervise_startup(&c->sup, now_ns, c->can.nodes, c->fb.valid, &f, why, sizeof why)) {
     case SUP_START_GO:

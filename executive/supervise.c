@@ -84,6 +84,25 @@ int supervise_feedback(supervise_t *s, int fresh, int terminal, sup_fault_t *f)
                      (long long)s->missing_run, EXEC_FEEDBACK_MAX_MISSING_TICKS);
 }
 
+sup_start_t supervise_arm_model(const supervise_t *s, int64_t now_ns, int reported_code, const ur_model_t *plan_model,
+                                sup_fault_t *f)
+{
+    const ur_model_t *arm = ur_model_by_code(reported_code);
+    if (arm == plan_model) return SUP_START_GO;
+    if (reported_code != 0) {
+        set_fault(f, EXEC_FAULT_ARM_MODEL, 0, UR5E_CAN_NODE_ARM,
+                  "arm model mismatch: the plan is for a %s but the arm node reports %s%s (code %d); "
+                  "plan refused before any motion",
+                  plan_model->name, arm ? "a " : "an unknown model", arm ? arm->name : "", reported_code);
+        return SUP_START_TIMEOUT;
+    }
+    if ((now_ns - s->t_start_ns) <= (int64_t)(EXEC_STARTUP_TIMEOUT_S * 1e9)) return SUP_START_WAIT;
+    set_fault(f, EXEC_FAULT_ARM_MODEL, 0, UR5E_CAN_NODE_ARM,
+              "the arm node did not report its model within %g s (CAN_PROTOCOL.md section 5); the plan is for a %s",
+              EXEC_STARTUP_TIMEOUT_S, plan_model->name);
+    return SUP_START_TIMEOUT;
+}
+
 sup_start_t supervise_startup(supervise_t *s, int64_t now_ns, const exec_node_t nodes[EXEC_NODE_TABLE_SIZE],
                               int fb_valid, sup_fault_t *f, char *why, size_t why_len)
 {

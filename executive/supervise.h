@@ -9,6 +9,7 @@
 #include <stdint.h>
 
 #include "can/ur5e_can.h"
+#include "kin/ur_model.h"
 
 /* One node as its heartbeats describe it. */
 typedef struct {
@@ -69,6 +70,14 @@ typedef enum { SUP_START_WAIT = 0, SUP_START_GO, SUP_START_TIMEOUT } sup_start_t
 /* Before start-up: GO when both nodes report READY and a feedback set
  * arrived; TIMEOUT (with *f, and what was missing in why) after
  * EXEC_STARTUP_TIMEOUT_S. Both end the start-up (s->started). */
+/* Before start-up: the model the arm node reported (CAN_PROTOCOL.md
+ * section 5; reported_code 0 = none yet) against the plan's. SUP_START_GO
+ * when they agree; SUP_START_WAIT while none has arrived within
+ * EXEC_STARTUP_TIMEOUT_S; SUP_START_TIMEOUT with f set (EXEC_FAULT_ARM_MODEL)
+ * when they differ or none arrived in time. */
+sup_start_t supervise_arm_model(const supervise_t *s, int64_t now_ns, int reported_code, const ur_model_t *plan_model,
+                                sup_fault_t *f);
+
 sup_start_t supervise_startup(supervise_t *s, int64_t now_ns, const exec_node_t nodes[EXEC_NODE_TABLE_SIZE],
                               int fb_valid, sup_fault_t *f, char *why, size_t why_len);
 

@@ -314,15 +314,15 @@ bool dump_task(const std::string &path, const scene::Scene &sc, const plan::Task
 // JointBoxSampler): +-pi for the +-2 pi joints (every orientation once;
 // IK may still return the 2 pi equivalents, which the space accepts), the
 // shoulder in [-pi, 0] so that the upper arm points up from the table.
-std::shared_ptr<ob::RealVectorStateSpace> joint_space() {
+std::shared_ptr<ob::RealVectorStateSpace> joint_space(const ur_model_t *m) {
     auto space = std::make_shared<ob::RealVectorStateSpace>(UR5E_DOF);
     ob::RealVectorBounds bounds(UR5E_DOF);
     plan::Q lo, hi;
     for (int j = 0; j < UR5E_DOF; ++j) {
-        bounds.setLow(j, UR5E_JOINT_MIN_RAD[j]);
-        bounds.setHigh(j, UR5E_JOINT_MAX_RAD[j]);
-        lo[j] = std::max(UR5E_JOINT_MIN_RAD[j], -M_PI);
-        hi[j] = std::min(UR5E_JOINT_MAX_RAD[j], M_PI);
+        bounds.setLow(j, m->q_min_rad[j]);
+        bounds.setHigh(j, m->q_max_rad[j]);
+        lo[j] = std::max(m->q_min_rad[j], -M_PI);
+        hi[j] = std::min(m->q_max_rad[j], M_PI);
     }
     lo[1] = -M_PI;
     hi[1] = 0.0;
@@ -403,7 +403,7 @@ int make_task(const scene::Scene &sc, const plan::TaskOptions &topt, plan::Assem
     plan::prof::Scope timed(plan::prof::Task);
     plan::Q home_q;
     for (int j = 0; j < UR5E_DOF; ++j) home_q[j] = sc.home[j];
-    const std::string bad = reach_error(sc, topt, plan::Arm(sc.robot_base, sc.gripper), home_q);
+    const std::string bad = reach_error(sc, topt, plan::Arm(sc.robot_base, sc.gripper, sc.arm), home_q);
     if (!bad.empty()) {
         std::fprintf(stderr, "planner: %s\n", bad.c_str());
         return kExitBadInput;
@@ -454,8 +454,8 @@ int main(int argc, char **argv) {
     if (!o.dump_path.empty() && !dump_task(o.dump_path, sc, topt, task)) return kExitBadInput;
     if (o.out_path.empty()) return kExitOk;  // --dump-task alone
 
-    auto space = joint_space();
-    plan::Arm arm(sc.robot_base, sc.gripper);
+    auto space = joint_space(sc.arm);
+    plan::Arm arm(sc.robot_base, sc.gripper, sc.arm);
     plan::StageWorld world(sc, task);
     plan::MotionParams mp;
     mp.d_safe = gripper_d_safe(&sc.gripper);
@@ -469,7 +469,7 @@ int main(int argc, char **argv) {
 
     plan::Q home;
     for (int j = 0; j < UR5E_DOF; ++j) home[j] = sc.home[j];
-    if (!ur5e_within_limits(home.data())) {
+    if (!arm.within_limits(home)) {
         std::fprintf(stderr, "planner: %s: robot.home: outside the joint limits\n", o.scene_path.c_str());
         return kExitBadInput;
     }

@@ -333,7 +333,7 @@ int main(int argc, char **argv)
     // Heartbeats on their own thread, paced by CLOCK_MONOTONIC: a long
     // physics tick (an emulator, a heavy contact scene) never delays them.
     std::atomic<bool> hb_stop{false};
-    std::atomic<long long> hb_sent{0}, hb_errors{0};
+    std::atomic<long long> hb_sent{0}, hb_errors{0}, id_sent{0};
     std::thread hb_thread;
     if (node) {
         hb_thread = std::thread([&]() {
@@ -341,13 +341,16 @@ int main(int argc, char **argv)
             struct timespec next;
             clock_gettime(CLOCK_MONOTONIC, &next);
             while (!hb_stop.load() && !sig_stop_received) {
-                struct can_frame f[2];
-                if (node->heartbeat_frames(f) == 0) {
-                    for (int k = 0; k < 2; k++) {
-                        if (sock.send_raw(f[k]) == 0)
+                struct can_frame f[SIM_NODE_HB_FRAMES_MAX];
+                const int nf = node->heartbeat_frames(f);
+                if (nf >= 0) {
+                    for (int k = 0; k < nf; k++) {
+                        if (sock.send_raw(f[k]) != 0)
+                            hb_errors++;
+                        else if (k < 2)
                             hb_sent++;
                         else
-                            hb_errors++;
+                            id_sent++;   // the arm's model report
                     }
                 } else {
                     hb_errors++;
@@ -487,7 +490,7 @@ int main(int argc, char **argv)
                          {"can_rx_ignored", c.rx_ignored},
                          {"can_rx_bad_size", sock.bad_size()},
                          {"can_rx_dropped_kernel", (long long)sock.dropped_total()},
-                         {"can_tx_frames", c.tx_frames + hb_sent.load()},
+                         {"can_tx_frames", c.tx_frames + hb_sent.load() + id_sent.load()},
                          {"heartbeats_sent", hb_sent.load()},
                          {"heartbeat_tx_errors", hb_errors.load()},
                          {"can_tx_errors", c.tx_errors},

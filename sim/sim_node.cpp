@@ -102,7 +102,7 @@ void Node::set_state(int node, uint8_t s)
     state_shared_[node].store(s);
 }
 
-int Node::heartbeat_frames(struct can_frame out[2])
+int Node::heartbeat_frames(struct can_frame out[SIM_NODE_HB_FRAMES_MAX])
 {
     for (int node = 0; node < 2; node++) {
         ur5e_can_heartbeat_t hb{};
@@ -112,7 +112,17 @@ int Node::heartbeat_frames(struct can_frame out[2])
         hb.rx_rejected = (uint16_t)std::min<long long>(rejected_shared_.load(), 0xFFFF);
         if (ur5e_can_encode_heartbeat(&hb, &out[node]) != UR5E_CAN_OK) return -1;
     }
-    return 0;
+    // The arm's model report (CAN_PROTOCOL.md section 5): while READY, an
+    // EMCY_ARM NO_ERROR after each heartbeat, detail = the model's code.
+    const uint8_t arm_state = state_shared_[ARM].load();
+    if (arm_state != UR5E_CAN_STATE_READY) return 2;
+    ur5e_can_emcy_t id{};
+    id.node_id = UR5E_CAN_NODE_ARM;
+    id.error_code = UR5E_CAN_EMCY_NO_ERROR;
+    id.node_state = arm_state;
+    id.detail = (uint16_t)w_.scene().arm->code;
+    if (ur5e_can_encode_emcy(&id, &out[2]) != UR5E_CAN_OK) return -1;
+    return 3;
 }
 
 void Node::enter_hold(int node, uint8_t s)
@@ -121,7 +131,8 @@ void Node::enter_hold(int node, uint8_t s)
         // Hold from where the arm is, decelerating from its current rate.
         for (int i = 0; i < UR5E_DOF; i++) {
             hold_q_[i] = w_.arm().q_rad[i];
-            hold_qd_[i] = std::max(-UR5E_JOINT_VEL_LIMIT_RAD_S, std::min(UR5E_JOINT_VEL_LIMIT_RAD_S, w_.arm().qd_rad_s[i]));
+            const double v_max = w_.scene().arm->qd_max_rad_s[i];
+            hold_qd_[i] = std::max(-v_max, std::min(v_max, w_.arm().qd_rad_s[i]));
         }
         holding_ = true;
     }
@@ -476,10 +487,10 @@ void Node::rx_overrun(uint32_t dropped_total, FrameSink &out)
 void Node::poll(double wall_now_s, FrameSink &out)
 {
     if (!hb_external_ && wall_now_s >= next_hb_s_) {
-        struct can_frame f[2];
-        if (heartbeat_frames(f) == 0) {
-            send(f[0], out);
-            send(f[1], out);
+        struct can_frame f[SIM_NODE_HB_FRAMES_MAX];
+        const int nf = heartbeat_frames(f);
+        if (nf >= 0) {
+            for (int k = 0; k < nf; k++) send(f[k], out);
         } else {
             c_.encode_errors++;
         }

@@ -17,6 +17,9 @@ extern "C" {
 #include "can/ur5e_can.h"
 }
 
+// Frames heartbeat_frames writes at most: two heartbeats and the arm's model report.
+#define SIM_NODE_HB_FRAMES_MAX 3
+
 namespace sim {
 
 // Where the node's outgoing frames go. send returns 0 or a negative errno.
@@ -87,8 +90,10 @@ public:
     // long physics tick never delays them): after this, poll() sends none.
     void set_heartbeats_external() { hb_external_ = true; }
     // Thread-safe: the two heartbeat frames (arm, gripper) with the nodes'
-    // current states; advances their sequence numbers. Returns 0 or -1.
-    int heartbeat_frames(struct can_frame out[2]);
+    // current states, and while the arm is READY its model report (an
+    // EMCY_ARM NO_ERROR, detail = ur_model_t code); advances the sequence
+    // numbers. Returns the number of frames (2 or 3) or -1.
+    int heartbeat_frames(struct can_frame out[SIM_NODE_HB_FRAMES_MAX]);
     // The socket reported frames lost to a full receive queue.
     void rx_overrun(uint32_t dropped_total, FrameSink &out);
 

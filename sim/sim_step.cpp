@@ -32,11 +32,12 @@ void World::apply_controls()
         // Feedback rate: linear near the setpoint, and never faster than a
         // stop at servo_acc_max can absorb (no overshoot after large steps).
         const double fb = std::copysign(std::min(params_.joint_kp_1_s * std::fabs(e),
-                                                 std::sqrt(2.0 * params_.joint_servo_acc_max_rad_s2 * std::fabs(e))),
+                                                 std::sqrt(2.0 * params_.joint_servo_acc_factor *
+                                                           scene_.arm->qdd_max_rad_s2[i] * std::fabs(e))),
                                         e);
         const double v = qd_sp_[i] + fb;
-        dJointSetHingeParam(hinges_[i], dParamVel,
-                            clampd(v, -params_.joint_servo_vel_max_rad_s, params_.joint_servo_vel_max_rad_s));
+        const double v_max = params_.joint_servo_vel_factor * scene_.arm->qd_max_rad_s[i];
+        dJointSetHingeParam(hinges_[i], dParamVel, clampd(v, -v_max, v_max));
         // The joint feedback of this step refers to the configuration before it.
         dVector3 anchor, axis;
         dJointGetHingeAnchor(hinges_[i], anchor);

@@ -207,7 +207,7 @@ void World::build_arm()
     for (int i = 0; i < UR5E_DOF; i++) q_home_[i] = scene_.home[i];
     arm_.q_rad = q_home_;
     double frames[UR5E_DOF + 1][16];
-    ur5e_fk_frames(q_home_.data(), frames);
+    ur_fk_frames(scene_.arm, q_home_.data(), frames);
     std::array<Eigen::Isometry3d, UR5E_DOF + 1> W;  // link frames in the world at home
     for (int i = 0; i <= UR5E_DOF; i++) W[i] = scene_.robot_base * iso_from_rowmajor(frames[i]);
 
@@ -216,12 +216,12 @@ void World::build_arm()
     T_flange_tcp_ = iso_from_rowmajor(T_ft);
 
     ur5e_shape_t shapes[UR5E_MAX_SHAPES];
-    const int nshapes = ur5e_shapes(shapes);
+    const int nshapes = ur_shapes(scene_.arm, shapes);
 
     // Mass of every link in its DH frame; link 6 also carries the palm.
     for (int i = 1; i <= UR5E_DOF; i++) {
         ur5e_inertial_t in;
-        if (ur5e_link_inertial(i, &in) != 0) throw std::runtime_error("sim: ur5e_link_inertial failed");
+        if (ur_link_inertial(scene_.arm, i, &in) != 0) throw std::runtime_error("sim: ur_link_inertial failed");
         const double *I = in.inertia_kg_m2;
         dMass m;
         // Inertia about the COM, then moved so that the link frame is the
@@ -275,7 +275,7 @@ void World::build_arm()
         const Eigen::Vector3d o = W[i].translation(), z = W[i].linear().col(2);
         dJointSetHingeAnchor(j, o.x(), o.y(), o.z());
         dJointSetHingeAxis(j, z.x(), z.y(), z.z());
-        dJointSetHingeParam(j, dParamFMax, params_.joint_torque_limit_n_m[i]);
+        dJointSetHingeParam(j, dParamFMax, params_.joint_torque_factor * scene_.arm->torque_max_n_m[i]);
         dJointSetHingeParam(j, dParamVel, 0.0);
         dJointSetFeedback(j, &hinge_fb_[i]);
         hinges_[i] = j;
@@ -427,7 +427,7 @@ void World::build_pieces()
 void World::set_arm_setpoint(const double q_rad[UR5E_DOF], const double qd_rad_s[UR5E_DOF])
 {
     for (int i = 0; i < UR5E_DOF; i++) {
-        q_sp_[i] = clampd(q_rad[i], UR5E_JOINT_MIN_RAD[i], UR5E_JOINT_MAX_RAD[i]);
+        q_sp_[i] = clampd(q_rad[i], scene_.arm->q_min_rad[i], scene_.arm->q_max_rad[i]);
         qd_sp_[i] = qd_rad_s ? qd_rad_s[i] : 0.0;
     }
     t_sp_ = time_s_;

@@ -107,9 +107,11 @@ struct WorldParams {
                                        // which averages out over 20
     // --- arm servo (velocity motor with position feedback, per joint) ---
     double joint_kp_1_s = 50.0;        // motor rate = qd_ff + kp * (q_sp - q) [1/s]
-    double joint_servo_vel_max_rad_s = 1.25 * UR5E_JOINT_VEL_LIMIT_RAD_S;  // motor rate clamp [rad/s]
-    double joint_servo_acc_max_rad_s2 = 2.0 * UR5E_JOINT_ACC_LIMIT_RAD_S2;  // feedback decelerates within this [rad/s^2]
-    std::array<double, UR5E_DOF> joint_torque_limit_n_m{{150, 150, 150, 28, 28, 28}};  // [N m]
+    // Rate, deceleration and torque of each joint come from the scene's arm
+    // table (common/kin/ur_model.h, robot.model), times these factors [-].
+    double joint_servo_vel_factor = 1.25;  // motor rate clamp: this times the joint's speed limit
+    double joint_servo_acc_factor = 2.0;   // feedback decelerates within this times its acceleration limit
+    double joint_torque_factor = 1.0;      // motor FMax: this times the joint's torque limit
     double setpoint_extrapolate_max_s = 0.01;  // q_sp + qd_ff * age, age clamped to this [s]
     // --- gripper ---
     // The palm and the finger sliders sit on a kinematic "wrist" body that

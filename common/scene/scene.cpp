@@ -440,19 +440,22 @@ Scene parse(const Ctx &ctx, const YAML::Node &root)
     s.cube = get_positive(ctx, top.get("cube"), "cube");
 
     {
-        MapView r(ctx, top.get("robot"), "robot", {"model", "base", "home"}, {"model", "home"});
-        s.robot_model = get_string(ctx, r.get("model"), r.path("model"));
-        if (s.robot_model != "ur5e")
-            fail(ctx, r.get("model").Mark(), r.path("model"),
-                 "unknown robot model '" + s.robot_model + "' (v1 knows only ur5e)");
+        MapView r(ctx, top.get("robot"), "robot", {"model", "base", "home"}, {"home"});
+        if (r.has("model")) {
+            s.robot_model = get_string(ctx, r.get("model"), r.path("model"));
+            s.arm = ur_model_by_name(s.robot_model.c_str());
+            if (!s.arm)
+                fail(ctx, r.get("model").Mark(), r.path("model"),
+                     "unknown robot model '" + s.robot_model + "', expected " + ur_model_names());
+        }
         if (r.has("base")) s.robot_base = get_pose(ctx, r.get("base"), r.path("base"));
         s.home = get_array<6>(ctx, r.get("home"), r.path("home"));
         for (size_t j = 0; j < 6; j++)
-            if (s.home[j] < UR5E_JOINT_MIN_RAD[j] || s.home[j] > UR5E_JOINT_MAX_RAD[j])
+            if (s.home[j] < s.arm->q_min_rad[j] || s.home[j] > s.arm->q_max_rad[j])
                 fail(ctx, r.get("home")[j].Mark(), index(r.path("home"), j),
                      "joint " + std::to_string(j + 1) + " at " + fmt(s.home[j]) +
-                         " rad is outside its limits [" + fmt(UR5E_JOINT_MIN_RAD[j]) + ", " +
-                         fmt(UR5E_JOINT_MAX_RAD[j]) + "]");
+                         " rad is outside its limits [" + fmt(s.arm->q_min_rad[j]) + ", " +
+                         fmt(s.arm->q_max_rad[j]) + "]");
     }
 
     if (top.has("gripper")) parse_gripper(ctx, top.get("gripper"), "gripper", s.gripper);

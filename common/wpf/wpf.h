@@ -75,7 +75,7 @@ typedef struct {
 } wpf_segment_t;
 
 typedef struct {
-    char robot[8];                       /* "ur5e" */
+    char robot[UR_MODEL_NAME_MAX];       /* "ur3e", "ur5e", "ur10e" or "ur16e" (ur_model.h) */
     char scene[WPF_MAX_NAME_LEN + 1];    /* "" when absent */
     double tcp_p_m[3];                   /* TCP origin in the flange frame [m] */
     double tcp_q_wxyz[4];                /* TCP orientation in the flange frame, w x y z */
@@ -114,6 +114,10 @@ int wpf_parse_file(const char *path, wpf_plan_t *plan, wpf_error_t *err);
 int wpf_check_kinematics(const wpf_plan_t *plan, wpf_error_t *err);
 
 /* Helpers shared by the executive. */
+/* The arm table of the plan's robot line (ur_model.h); the UR5e's while
+ * the robot line has not been read (every model has the same position
+ * limits). */
+const ur_model_t *wpf_plan_model(const wpf_plan_t *plan);
 /* 4x4 row-major TCP-in-flange transform of the plan. */
 void wpf_tcp_transform(const wpf_plan_t *plan, double T_flange_tcp[16]);
 /* 4x4 row-major target TCP pose of a line segment. */

@@ -1,7 +1,13 @@
-/* Plan checks and helpers that need the kinematics (ur5e_fk, pose helpers). */
+/* Plan checks and helpers that need the kinematics (ur_fk, pose helpers). */
 #include "wpf/wpf.h"
 
 #include <stdio.h>
+
+const ur_model_t *wpf_plan_model(const wpf_plan_t *plan)
+{
+    const ur_model_t *m = ur_model_by_name(plan->robot);
+    return m ? m : &UR_MODEL_UR5E;
+}
 
 void wpf_tcp_transform(const wpf_plan_t *plan, double T_flange_tcp[16])
 {
@@ -21,7 +27,7 @@ int wpf_check_kinematics(const wpf_plan_t *plan, wpf_error_t *err)
         const wpf_segment_t *s = &plan->segments[i];
         if (s->kind != WPF_SEG_LINE) continue;
         double pos_err_m = 0.0, rot_err_rad = 0.0;
-        ur5e_fk(s->q_target_rad, T_bf);
+        ur_fk(wpf_plan_model(plan), s->q_target_rad, T_bf);
         kin_mat_mul(T_bf, T_ft, T_fk);
         wpf_line_target(s, T_to);
         kin_pose_error(T_fk, T_to, &pos_err_m, &rot_err_rad);

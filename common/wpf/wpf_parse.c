@@ -16,7 +16,7 @@
 static int require_header(parser_t *ps, const token_t *kw)
 {
     if (!ps->header_line[HDR_ROBOT])
-        return wpfp_fail(ps, ps->lineno, kw->col, "expected 'robot ur5e' before the first segment");
+        return wpfp_fail(ps, ps->lineno, kw->col, "expected 'robot MODEL' (ur3e ur5e ur10e ur16e) before the first segment");
     if (!ps->header_line[HDR_TCP])
         return wpfp_fail(ps, ps->lineno, kw->col, "expected 'tcp x y z qw qx qy qz' before the first segment");
     if (!ps->header_line[HDR_HOME])
@@ -93,10 +93,13 @@ static int kw_robot(parser_t *ps, const keyword_t *k, const token_t *tok, int nt
 {
     char shown[40];
     (void)k; (void)ntok; (void)line_len;
-    if (!wpfp_tok_is(&tok[1], "ur5e"))
-        return wpfp_fail(ps, ps->lineno, tok[1].col, "unsupported robot '%s', expected ur5e",
-                    wpfp_tok_str(&tok[1], shown, sizeof shown));
-    memcpy(ps->plan->robot, "ur5e", 5);
+    const ur_model_t *m;
+    wpfp_tok_str(&tok[1], shown, sizeof shown);
+    m = ((size_t)tok[1].len < sizeof ps->plan->robot) ? ur_model_by_name(shown) : NULL;
+    if (!m)
+        return wpfp_fail(ps, ps->lineno, tok[1].col, "unsupported robot '%s', expected one of %s", shown,
+                         ur_model_names());
+    memcpy(ps->plan->robot, m->name, strlen(m->name) + 1);
     return WPF_OK;
 }
 
@@ -334,7 +337,7 @@ static const keyword_t block_keywords[] = {
 
 static const keyword_t top_keywords[] = {
     {"wpf", 0, KW_HANDLER_COUNTS, NULL, -1, NULL, kw_wpf_again},
-    {"robot", 0, 1, "robot ur5e", HDR_ROBOT, check_header_once, kw_robot},
+    {"robot", 0, 1, "robot MODEL", HDR_ROBOT, check_header_once, kw_robot},
     {"scene", 0, 1, "scene NAME", HDR_SCENE, check_header_once, kw_scene},
     {"tcp", 0, 7, "tcp x y z qw qx qy qz", HDR_TCP, check_header_once, kw_tcp},
     {"home", 0, UR5E_DOF, "home j1 j2 j3 j4 j5 j6", HDR_HOME, check_header_once, kw_home},
@@ -463,7 +466,7 @@ static int parser_finish(parser_t *ps, int eof_line)
     if (ps->block != BLOCK_NONE)
         return wpfp_fail(ps, eof_line, 1, "missing 'end' for the %s segment opened at line %d (end of file)",
                     ps->block == BLOCK_JOINT ? "joint" : "line", ps->block_line);
-    if (!ps->header_line[HDR_ROBOT]) return wpfp_fail(ps, eof_line, 1, "missing 'robot ur5e' (end of file)");
+    if (!ps->header_line[HDR_ROBOT]) return wpfp_fail(ps, eof_line, 1, "missing 'robot MODEL' (end of file)");
     if (!ps->header_line[HDR_TCP]) return wpfp_fail(ps, eof_line, 1, "missing 'tcp x y z qw qx qy qz' (end of file)");
     if (!ps->header_line[HDR_HOME]) return wpfp_fail(ps, eof_line, 1, "missing 'home j1 .. j6' (end of file)");
     /* Each piece's poses are numbered 0..max without gaps: 0 is the start, max the goal. */

@@ -159,11 +159,12 @@ int wpfp_parse_joints(parser_t *ps, const token_t *tok, int first, double q[UR5E
 {
     int rc = wpfp_parse_numbers(ps, tok, first, UR5E_DOF, "a joint value [rad]", q);
     if (rc != WPF_OK) return rc;
+    const ur_model_t *m = wpf_plan_model(ps->plan);
     for (int j = 0; j < UR5E_DOF; j++) {
-        if (q[j] < UR5E_JOINT_MIN_RAD[j] || q[j] > UR5E_JOINT_MAX_RAD[j])
+        if (q[j] < m->q_min_rad[j] || q[j] > m->q_max_rad[j])
             return wpfp_fail(ps, ps->lineno, tok[first + j].col,
                         "joint value outside limits: joint %d = %.9g rad, expected within [%.9g, %.9g]",
-                        j + 1, q[j], UR5E_JOINT_MIN_RAD[j], UR5E_JOINT_MAX_RAD[j]);
+                        j + 1, q[j], m->q_min_rad[j], m->q_max_rad[j]);
     }
     return WPF_OK;
 }

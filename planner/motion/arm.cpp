@@ -24,8 +24,8 @@ double q_dist(const Q &a, const Q &b) {
     return std::sqrt(s);
 }
 
-Arm::Arm(const Eigen::Isometry3d &T_world_base, const gripper_params_t &gripper)
-    : T_world_base_(T_world_base), T_base_world_(T_world_base.inverse()) {
+Arm::Arm(const Eigen::Isometry3d &T_world_base, const gripper_params_t &gripper, const ur_model_t *model)
+    : T_world_base_(T_world_base), T_base_world_(T_world_base.inverse()), model_(model) {
     gripper_tcp_in_flange(&gripper, tcp_in_flange_rm_);
     T_flange_tcp_ = iso_from_rowmajor(tcp_in_flange_rm_);
     T_tcp_flange_ = T_flange_tcp_.inverse();
@@ -33,7 +33,7 @@ Arm::Arm(const Eigen::Isometry3d &T_world_base, const gripper_params_t &gripper)
 
 Eigen::Isometry3d Arm::tcp_world(const Q &q) const {
     double T[16];
-    ur5e_fk(q.data(), T);
+    ur_fk(model_, q.data(), T);
     return T_world_base_ * iso_from_rowmajor(T) * T_flange_tcp_;
 }
 
@@ -43,7 +43,7 @@ void Arm::ik_all(const Eigen::Isometry3d &T_world_tcp, const Q &ref, std::vector
     double T[16];
     rowmajor_from_iso(T_base_world_ * T_world_tcp * T_tcp_flange_, T);
     double sols[UR5E_MAX_IK_SOLUTIONS][UR5E_DOF];
-    const int n = ur5e_ik(T, ref[0], ref[5], sols);
+    const int n = ur_ik(model_, T, ref[0], ref[5], sols);
     for (int s = 0; s < n; ++s) {
         // Each solution twice: with every joint at its principal value in
         // (-pi, pi] (inside the planner's sampling box), and with every joint
@@ -55,7 +55,7 @@ void Arm::ik_all(const Eigen::Isometry3d &T_world_tcp, const Q &ref, std::vector
             double best = 0.0, best_d = INFINITY;
             for (int k = -1; k <= 1; ++k) {
                 const double v = sols[s][j] + 2.0 * M_PI * k;
-                if (v < UR5E_JOINT_MIN_RAD[j] || v > UR5E_JOINT_MAX_RAD[j]) continue;
+                if (v < model_->q_min_rad[j] || v > model_->q_max_rad[j]) continue;
                 const double d = std::fabs(v - ref[j]);
                 if (d < best_d) { best_d = d; best = v; }
             }
@@ -83,13 +83,13 @@ bool Arm::ik_nearest(const Eigen::Isometry3d &T_world_tcp, const Q &ref, Q &out)
     prof::Scope timed(prof::Kinematics);
     double T[16];
     rowmajor_from_iso(T_base_world_ * T_world_tcp * T_tcp_flange_, T);
-    return ur5e_ik_nearest(T, ref.data(), out.data()) == 0;
+    return ur_ik_nearest(model_, T, ref.data(), out.data()) == 0;
 }
 
 void Arm::jacobian(const Q &q, Eigen::Matrix<double, 6, 6> &J) const {
     prof::Scope timed(prof::Kinematics);
     double Jr[36];
-    ur5e_jacobian(q.data(), tcp_in_flange_rm_, Jr);
+    ur_jacobian(model_, q.data(), tcp_in_flange_rm_, Jr);
     for (int r = 0; r < 6; ++r)
         for (int c = 0; c < 6; ++c) J(r, c) = Jr[6 * r + c];
     // Base frame -> world frame: rotate both the linear and the angular rows.
@@ -103,7 +103,7 @@ double Arm::sigma_min(const Q &q) const {
     // One implementation for every program (common/kin); a rotation of the
     // base does not change the singular values, so the base-frame J serves.
     double Jr[36];
-    ur5e_jacobian(q.data(), tcp_in_flange_rm_, Jr);
+    ur_jacobian(model_, q.data(), tcp_in_flange_rm_, Jr);
     return ur5e_sigma_min(Jr);
 }
 

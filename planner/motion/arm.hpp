@@ -30,7 +30,12 @@ double q_dist(const Q &a, const Q &b);
 
 class Arm {
 public:
-    Arm(const Eigen::Isometry3d &T_world_base, const gripper_params_t &gripper);
+    // model: the arm's table (common/kin/ur_model.h; the scene's robot.model).
+    Arm(const Eigen::Isometry3d &T_world_base, const gripper_params_t &gripper,
+        const ur_model_t *model = &UR_MODEL_UR5E);
+
+    const ur_model_t *model() const { return model_; }
+    bool within_limits(const Q &q) const { return ur_within_limits(model_, q.data()) != 0; }
 
     const Eigen::Isometry3d &T_world_base() const { return T_world_base_; }
     const Eigen::Isometry3d &T_flange_tcp() const { return T_flange_tcp_; }
@@ -61,6 +66,7 @@ private:
     Eigen::Isometry3d T_world_base_, T_base_world_;
     Eigen::Isometry3d T_flange_tcp_, T_tcp_flange_;
     double tcp_in_flange_rm_[16];
+    const ur_model_t *model_;
 };
 
 // Interpolation between two TCP poses: position linear, orientation slerp,

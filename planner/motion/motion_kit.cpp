@@ -84,7 +84,7 @@ bool MotionKit::node_static(const Q &q, const Moment &m) {
 bool MotionKit::node_full(const Q &q, const Moment &m) {
     prof::Scope timed(prof::Collision);
     ++stats_.node_checks;
-    return ur5e_within_limits(q.data()) && world_.full_ok(q, m);
+    return arm_.within_limits(q) && world_.full_ok(q, m);
 }
 
 bool MotionKit::edge_full(const Q &a, const Q &b, const Moment &m, Q *hit) {
@@ -161,7 +161,7 @@ bool MotionKit::line(const Q &q0, const Eigen::Isometry3d &T_target, const Momen
             return false;
         }
         q = qi;
-        if (!ur5e_within_limits(q.data())) {
+        if (!arm_.within_limits(q)) {
             if (why) *why = "joint limit";
             return false;
         }

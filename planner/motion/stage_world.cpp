@@ -80,7 +80,7 @@ bool StageWorld::full_ok(const Q &q, const Moment &m) {
 std::string StageWorld::explain(const Q &q, const Moment &m) {
     robot_.pose(q.data(), m.width_m, held(m), rp_);
     std::string why;
-    if (!ur5e_within_limits(q.data())) return "joint limit";
+    if (!ur_within_limits(robot_.model(), q.data())) return "joint limit";
     if (robot_.self_collides(rp_, 1e-6, &why)) return "self: " + why;
     if (collides(rp_, static_, &why)) return why;
     if (collides(rp_, pieces(m), &why)) return why;

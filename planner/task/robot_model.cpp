@@ -91,29 +91,30 @@ ShapeSet static_environment(const scene::Scene &sc)
     return s;
 }
 
-RobotModel::RobotModel(const Eigen::Isometry3d &T_world_base, const gripper_params_t &g, double cube)
-    : T_world_base_(T_world_base), g_(g), cube_(cube)
+RobotModel::RobotModel(const Eigen::Isometry3d &T_world_base, const gripper_params_t &g, double cube,
+                       const ur_model_t *model)
+    : T_world_base_(T_world_base), model_(model), g_(g), cube_(cube)
 {
     double T[16];
     gripper_tcp_in_flange(&g_, T);
     T_flange_tcp_ = kin::iso_from_rowmajor(T);
     T_tcp_flange_ = T_flange_tcp_.inverse();
-    n_arm_ = ur5e_shapes(arm_shapes_);
+    n_arm_ = ur_shapes(model_, arm_shapes_);
     for (int i = 0; i < n_arm_; i++)
         for (int j = i + 1; j < n_arm_; j++)
-            if (ur5e_shapes_may_collide(i, j)) arm_pairs_.emplace_back(i, j);
+            if (ur_shapes_may_collide(model_, i, j)) arm_pairs_.emplace_back(i, j);
     for (int i = 0; i < n_arm_; i++)
-        if (!ur5e_shape_touches_flange_tool(i)) hand_vs_arm_.push_back(i);
+        if (!ur_shape_touches_flange_tool(model_, i)) hand_vs_arm_.push_back(i);
 }
 
-RobotModel::RobotModel(const scene::Scene &sc) : RobotModel(sc.robot_base, sc.gripper, sc.cube) {}
+RobotModel::RobotModel(const scene::Scene &sc) : RobotModel(sc.robot_base, sc.gripper, sc.cube, sc.arm) {}
 
 void RobotModel::pose(const double q[UR5E_DOF], double width_m, const HeldPiece &held, RobotPose &out) const
 {
     double frames[UR5E_DOF + 1][16];
     double Ts[UR5E_MAX_SHAPES][16];
-    ur5e_fk_frames(q, frames);
-    ur5e_shape_poses_from_frames((const double (*)[16])frames, Ts);
+    ur_fk_frames(model_, q, frames);
+    ur_shape_poses_from_frames(model_, (const double (*)[16])frames, Ts);
     out.arm.resize(n_arm_);
     for (int k = 0; k < n_arm_; k++) {
         const ur5e_shape_t &s = arm_shapes_[k];
@@ -215,7 +216,7 @@ std::vector<Shape> RobotModel::tcp_rigid_arm_shapes() const
     if (wrist2_radius > 0.0) {
         // frame 5 origin: on the flange axis, d6 behind the flange (Rz(q6) does not move it)
         Eigen::Isometry3d T = T_tcp_flange_;
-        T.translation() = T_tcp_flange_ * Eigen::Vector3d(0, 0, -UR5E_DH_D[UR5E_DOF - 1]);
+        T.translation() = T_tcp_flange_ * Eigen::Vector3d(0, 0, -model_->dh_d_m[UR5E_DOF - 1]);
         out.push_back(make_capsule(T, wrist2_radius, 0.0));
     }
     return out;

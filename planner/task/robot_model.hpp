@@ -78,13 +78,15 @@ struct RobotPose {
 
 class RobotModel {
 public:
-    RobotModel(const Eigen::Isometry3d &T_world_base, const gripper_params_t &g, double cube);
+    RobotModel(const Eigen::Isometry3d &T_world_base, const gripper_params_t &g, double cube,
+               const ur_model_t *model = &UR_MODEL_UR5E);
     explicit RobotModel(const scene::Scene &sc);
 
     const gripper_params_t &gripper() const { return g_; }
     const Eigen::Isometry3d &T_world_base() const { return T_world_base_; }
     const Eigen::Isometry3d &T_flange_tcp() const { return T_flange_tcp_; }
     double cube() const { return cube_; }
+    const ur_model_t *model() const { return model_; }
 
     // Shapes for joint angles q [rad], opening width [m] and an optional held piece.
     void pose(const double q[UR5E_DOF], double width_m, const HeldPiece &held, RobotPose &out) const;
@@ -118,6 +120,7 @@ public:
 
 private:
     Eigen::Isometry3d T_world_base_;
+    const ur_model_t *model_;
     gripper_params_t g_;
     double cube_;
     Eigen::Isometry3d T_flange_tcp_, T_tcp_flange_;

@@ -13,7 +13,7 @@ namespace task_detail {
 
 bool Builder::config_free(const double q[UR5E_DOF], double width, const HeldPiece &held, const ShapeSet &pieces) const
 {
-    if (!ur5e_within_limits(q)) return false;
+    if (!ur_within_limits(sc_.arm, q)) return false;
     rm_.pose(q, width, held, rp_);
     RobotModel::Margins m;
     m.arm = opt_.reach_arm_margin_m;
@@ -41,7 +41,7 @@ bool Builder::line_free(const double q0[UR5E_DOF], const Eigen::Isometry3d &T0, 
         T.linear() = qa.slerp(t, qb).toRotationMatrix();
         T.translation() = (1 - t) * T0.translation() + t * T1.translation();
         rm_.flange_in_base(T, Tb);
-        if (ur5e_ik_nearest(Tb, q, qn) != 0) return false;
+        if (ur_ik_nearest(sc_.arm, Tb, q, qn) != 0) return false;
         for (int j = 0; j < UR5E_DOF; j++)
             if (std::fabs(qn[j] - q[j]) > kMaxJointStep_rad) return false;
         if (!config_free(qn, width, held, pieces)) return false;
@@ -56,11 +56,11 @@ bool Builder::reach_with_line(const Eigen::Isometry3d &T, const Eigen::Isometry3
 {
     double Tb[16], sols[UR5E_MAX_IK_SOLUTIONS][UR5E_DOF];
     rm_.flange_in_base(T, Tb);
-    const int n = ur5e_ik(Tb, sc_.home[0], sc_.home[5], sols);
+    const int n = ur_ik(sc_.arm, Tb, sc_.home[0], sc_.home[5], sols);
     for (int s = 0; s < n; s++) {
         double q[UR5E_DOF];
         // the 2 pi equivalent nearest to home within the limits
-        if (ur5e_ik_nearest(Tb, sols[s], q) != 0) continue;
+        if (ur_ik_nearest(sc_.arm, Tb, sols[s], q) != 0) continue;
         if (!config_free(q, width, held, pieces)) continue;
         if (line_free(q, T, T_far, width, held, pieces)) return true;
     }

@@ -227,6 +227,7 @@ struct Checker {
     std::map<char, PieceState> pieces;
     std::map<std::pair<char, int>, Isometry3d> declared;  // (piece, k) -> world pose
     std::map<char, int> last_k;
+    const ur_model_t *arm = &UR_MODEL_UR5E;     // the plan's robot line
     ur5e_shape_t arm_shapes[UR5E_MAX_SHAPES];
     int num_arm_shapes = 0;
 
@@ -248,7 +249,10 @@ struct Checker {
         T_flange_tcp = pose_pq(plan.tcp_p_m, plan.tcp_q_wxyz);
         statics.push_back(box_solid("table", sc.table.pose, sc.table.size));
         for (const auto &o : sc.obstacles) statics.push_back(box_solid("obstacle " + o.name, o.pose, o.size));
-        num_arm_shapes = ur5e_shapes(arm_shapes);
+        arm = wpf_plan_model(&plan);
+        if (arm != sc.arm)
+            fail(std::string("plan: robot ") + arm->name + " but the scene's robot.model is " + sc.arm->name);
+        num_arm_shapes = ur_shapes(arm, arm_shapes);
         for (int i = 0; i < UR5E_DOF; i++) q[i] = plan.home_rad[i];
     }
 
@@ -269,7 +273,7 @@ struct Checker {
     Isometry3d tcp_world(const double qq[6]) const
     {
         double T[16];
-        ur5e_fk(qq, T);
+        ur_fk(arm, qq, T);
         return T_world_base * kin::iso_from_rowmajor(T) * T_flange_tcp;
     }
 
@@ -303,7 +307,7 @@ struct Checker {
         }
         // arm
         double frames[UR5E_DOF + 1][16];
-        ur5e_fk_frames(qq, frames);
+        ur_fk_frames(arm, qq, frames);
         std::vector<Solid> arm;
         for (int i = 0; i < num_arm_shapes; i++) {
             const ur5e_shape_t &s = arm_shapes[i];
@@ -367,8 +371,8 @@ struct Checker {
         }
         for (int i = 0; i < num_arm_shapes; i++) {
             for (int j = i + 1; j < num_arm_shapes; j++)
-                if (ur5e_shapes_may_collide(i, j) && clash(arm[i], arm[j])) return false;
-            if (!ur5e_shape_touches_flange_tool(i))
+                if (ur_shapes_may_collide(this->arm, i, j) && clash(arm[i], arm[j])) return false;
+            if (!ur_shape_touches_flange_tool(this->arm, i))
                 for (const auto &h : hand)
                     if (clash(arm[i], h)) return false;
         }
@@ -412,7 +416,7 @@ struct Checker {
             Isometry3d F = T_world_base.inverse() * X * T_flange_tcp.inverse();
             double TF[16], qn[6];
             kin::rowmajor_from_iso(F, TF);
-            if (ur5e_ik_nearest(TF, qq, qn) != 0) {
+            if (ur_ik_nearest(arm, TF, qq, qn) != 0) {
                 fail(where(seg) + ": straight line leaves the reachable workspace");
                 return false;
             }

@@ -187,8 +187,36 @@ static void test_emergency(void)
     tap_end();
 }
 
+static void test_arm_model(void)
+{
+    tap_begin("supervise: the arm's reported model against the plan's: go when equal, a distinct fault "
+              "naming both when not, wait for a report until EXEC_STARTUP_TIMEOUT_S");
+    supervise_t s;
+    sup_fault_t f;
+    supervise_init(&s, 0, 350, 5000, PERIOD_NS, 0);
+    const int64_t limit = (int64_t)(EXEC_STARTUP_TIMEOUT_S * 1e9);
+    for (int k = 0; k < UR_NUM_MODELS; k++) {
+        const ur_model_t *m = ur_model_at(k);
+        CHECK(supervise_arm_model(&s, 0, m->code, m, &f) == SUP_START_GO, "%s: same model refused", m->name);
+    }
+    memset(&f, 0, sizeof f);
+    CHECK(supervise_arm_model(&s, 0, UR_MODEL_CODE_UR5E, &UR_MODEL_UR10E, &f) == SUP_START_TIMEOUT &&
+              f.code == EXEC_FAULT_ARM_MODEL && f.node == UR5E_CAN_NODE_ARM,
+          "mismatch: code %d node %d", f.code, f.node);
+    CHECK(strstr(f.text, "the plan is for a ur10e but the arm node reports a ur5e") != NULL, "text '%s'", f.text);
+    CHECK(supervise_arm_model(&s, 0, 77, &UR_MODEL_UR5E, &f) == SUP_START_TIMEOUT && strstr(f.text, "unknown"),
+          "unknown code: '%s'", f.text);
+    CHECK(supervise_arm_model(&s, limit, 0, &UR_MODEL_UR5E, &f) == SUP_START_WAIT, "no report yet: not waiting");
+    memset(&f, 0, sizeof f);
+    CHECK(supervise_arm_model(&s, limit + 1, 0, &UR_MODEL_UR5E, &f) == SUP_START_TIMEOUT &&
+              f.code == EXEC_FAULT_ARM_MODEL && strstr(f.text, "did not report its model"),
+          "no report in time: code %d '%s'", f.code, f.text);
+    tap_end();
+}
+
 int main(void)
 {
+    test_arm_model();
     test_quiet();
     test_heartbeat_loss();
     test_feedback_timeout();

@@ -40,6 +40,14 @@ def main():
     L[i] = "robot ur10"
     cases["wrong_robot"] = (L, i + 1, token_col(L[i], 1))
 
+    L = list(lines); i = first("robot")           # a model name in the wrong case
+    L[i] = "robot UR16e"
+    cases["robot_case"] = (L, i + 1, token_col(L[i], 1))
+
+    L = list(lines); i = first("robot")           # a model name with a suffix
+    L[i] = "robot ur3e-x"
+    cases["robot_suffix"] = (L, i + 1, token_col(L[i], 1))
+
     L = list(lines); i = first("grip")            # an unknown keyword
     L[i] = L[i].replace("grip", "gripp", 1)
     cases["unknown_keyword"] = (L, i + 1, 1)

@@ -91,8 +91,7 @@ def hand_boxes(params, width, pad_t):
 
 
 def model_dict(scene, plan):
-    L = V.lib()
-    dh = {k: list((V.ctypes.c_double * V.DOF).in_dll(L, "UR5E_DH_" + k.upper())) for k in ("d", "a", "alpha")}
+    dh = V.model_dh()
     shapes = []
     for s, T in zip(V.link_shapes(), V.shape_poses(np.zeros(V.DOF))):
         frames = V.fk_frames(np.zeros(V.DOF))

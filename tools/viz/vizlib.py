@@ -61,6 +61,12 @@ class Shape(ctypes.Structure):
                 ("name", ctypes.c_char_p)]
 
 
+class ArmModelHead(ctypes.Structure):
+    """The leading fields of ur_model_t (common/kin/ur_model.h): name, code, DH."""
+    _fields_ = [("name", ctypes.c_char_p), ("code", ctypes.c_int), ("dh_d_m", ctypes.c_double * 6),
+                ("dh_a_m", ctypes.c_double * 6), ("dh_alpha_rad", ctypes.c_double * 6)]
+
+
 class SomaPiece(ctypes.Structure):
     _fields_ = [("name", ctypes.c_char), ("num_cells", ctypes.c_int), ("cells", (ctypes.c_int * 3) * 4)]
 
@@ -75,14 +81,17 @@ def lib():
             raise VizError(f"{LIBKIN_SO} missing: run `make viz`")
         L = ctypes.CDLL(LIBKIN_SO)
         D = ctypes.POINTER(ctypes.c_double)
-        L.ur5e_fk_frames.argtypes = [D, D]
-        L.ur5e_fk.argtypes = [D, D]
-        L.ur5e_shape_poses.argtypes = [D, D]
-        L.ur5e_shape_poses.restype = ctypes.c_int
-        L.ur5e_shapes.argtypes = [ctypes.POINTER(Shape)]
-        L.ur5e_shapes.restype = ctypes.c_int
-        L.ur5e_ik_nearest.argtypes = [D, D, D]
-        L.ur5e_ik_nearest.restype = ctypes.c_int
+        M = ctypes.c_void_p
+        L.ur_model_by_name.argtypes = [ctypes.c_char_p]
+        L.ur_model_by_name.restype = M
+        L.ur_fk_frames.argtypes = [M, D, D]
+        L.ur_fk.argtypes = [M, D, D]
+        L.ur_shape_poses.argtypes = [M, D, D]
+        L.ur_shape_poses.restype = ctypes.c_int
+        L.ur_shapes.argtypes = [M, ctypes.POINTER(Shape)]
+        L.ur_shapes.restype = ctypes.c_int
+        L.ur_ik_nearest.argtypes = [M, D, D, D]
+        L.ur_ik_nearest.restype = ctypes.c_int
         L.gripper_params_default.argtypes = [ctypes.POINTER(GripperParams)]
         L.gripper_tcp_in_flange.argtypes = [ctypes.POINTER(GripperParams), D]
         L.gripper_boxes.argtypes = [ctypes.POINTER(GripperParams), ctypes.c_double, ctypes.POINTER(GripperBox)]
@@ -93,6 +102,34 @@ def lib():
         L.kin_quat_from_pose.argtypes = [D, D]
         _lib = L
     return _lib
+
+
+_model_name = "ur5e"
+_model_ptr = None
+MODELS = ("ur3e", "ur5e", "ur10e", "ur16e")   # ur_model.h's names
+
+
+def set_model(name):
+    """The arm the functions below compute for (a plan's robot line); ur5e until set."""
+    global _model_name, _model_ptr, _shapes
+    if name not in MODELS:
+        raise VizError(f"unknown robot model '{name}', expected one of {' '.join(MODELS)}")
+    if name != _model_name:
+        _model_name, _model_ptr, _shapes = name, None, None
+
+
+def model():
+    """The ur_model_t pointer of the current model."""
+    global _model_ptr
+    if _model_ptr is None:
+        _model_ptr = lib().ur_model_by_name(_model_name.encode())
+    return _model_ptr
+
+
+def model_dh():
+    """The current model's DH table: {"d": [...], "a": [...], "alpha": [...]}."""
+    h = ctypes.cast(model(), ctypes.POINTER(ArmModelHead)).contents
+    return {"d": list(h.dh_d_m), "a": list(h.dh_a_m), "alpha": list(h.dh_alpha_rad)}
 
 
 def _dptr(a):
@@ -107,14 +144,14 @@ def fk_frames(q):
     """The 7 link frames (base .. flange) in the base frame, shape (7, 4, 4)."""
     q = _c(q)
     out = np.zeros((DOF + 1, 16))
-    lib().ur5e_fk_frames(_dptr(q), _dptr(out))
+    lib().ur_fk_frames(model(), _dptr(q), _dptr(out))
     return out.reshape(DOF + 1, 4, 4)
 
 
 def fk(q):
     q = _c(q)
     out = np.zeros(16)
-    lib().ur5e_fk(_dptr(q), _dptr(out))
+    lib().ur_fk(model(), _dptr(q), _dptr(out))
     return out.reshape(4, 4)
 
 
@@ -123,7 +160,7 @@ def ik_nearest(T_base_flange, q_ref):
     T = _c(T_base_flange).reshape(16)
     qr = _c(q_ref)
     out = np.zeros(DOF)
-    if lib().ur5e_ik_nearest(_dptr(T), _dptr(qr), _dptr(out)) != 0:
+    if lib().ur_ik_nearest(model(), _dptr(T), _dptr(qr), _dptr(out)) != 0:
         return None
     return out
 
@@ -136,7 +173,7 @@ def link_shapes():
     global _shapes
     if _shapes is None:
         arr = (Shape * MAX_SHAPES)()
-        n = lib().ur5e_shapes(arr)
+        n = lib().ur_shapes(model(), arr)
         _shapes = [{"link": s.link, "kind": s.kind, "radius": s.radius_m, "length": s.length_m,
                     "size": np.array(s.size_m[:]), "name": s.name.decode() if s.name else ""} for s in arr[:n]]
     return _shapes
@@ -145,7 +182,7 @@ def link_shapes():
 def shape_poses(q):
     q = _c(q)
     out = np.zeros((MAX_SHAPES, 16))
-    n = lib().ur5e_shape_poses(_dptr(q), _dptr(out))
+    n = lib().ur_shape_poses(model(), _dptr(q), _dptr(out))
     return out[:n].reshape(n, 4, 4)
 
 
@@ -236,6 +273,7 @@ class Plan:
     def __init__(self):
         self.path = ""
         self.scene = None
+        self.robot = "ur5e"           # the robot line (ur_model.h name)
         self.tcp = np.eye(4)          # TCP in the flange frame
         self.home = None
         self.parts = {}               # (piece, k) -> 4x4 in the base frame
@@ -289,8 +327,10 @@ def load_plan(path):
             if args != ["1"]:
                 raise VizError(f"{path}:{ln}: only wpf 1 is known")
         elif kw == "robot":
-            if args != ["ur5e"]:
-                raise VizError(f"{path}:{ln}: robot: only ur5e is known")
+            if len(args) != 1 or args[0] not in MODELS:
+                raise VizError(f"{path}:{ln}: robot: expected one of {' '.join(MODELS)}")
+            p.robot = args[0]
+            set_model(args[0])   # the plan's arm for fk/ik/shapes below
         elif kw == "scene":
             p.scene = args[0] if args else None
         elif kw == "tcp":

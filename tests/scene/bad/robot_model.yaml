@@ -1,4 +1,4 @@
-# expect: robot_model.yaml:6:10: robot.model: unknown robot model 'ur10'
+# expect: robot_model.yaml:6:10: robot.model: unknown robot model 'ur10', expected ur3e | ur5e | ur10e | ur16e
 scene: 1
 name: bad
 cube: 0.030
