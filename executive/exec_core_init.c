@@ -35,7 +35,7 @@ static int validate_line(exec_core_t *c, const wpf_segment_t *seg, const double 
         double s = (double)i / EXEC_LINE_CHECK_SAMPLES, T_ref[16], tw[6], T_fl[16], q[UR5E_DOF];
         line_ref_eval(&lr, s, 0.0, T_ref, tw);
         kin_mat_mul(T_ref, T_tcp_flange, T_fl);
-        if (ur5e_ik_nearest(T_fl, q_prev, q) != 0) {
+        if (ur_ik_nearest(c->jc.model, T_fl, q_prev, q) != 0) {
             err->line = seg->line;
             err->col = 1;
             snprintf(err->msg, sizeof err->msg,
@@ -94,10 +94,16 @@ static int validate_line(exec_core_t *c, const wpf_segment_t *seg, const double 
 static double pause_ramp_time(const exec_core_t *c)
 {
     const double F = c->speed_scale, rho = 0.5;
-    const double v = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_VEL_LIMIT_RAD_S * F;
-    const double a = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_ACC_LIMIT_RAD_S2 * F * F;
-    const double j = EXEC_PLAN_LIMIT_FRACTION * EXEC_JERK_LIMIT_RAD_S3 * F * F * F;
-    const double a_lim = UR5E_JOINT_ACC_LIMIT_RAD_S2, j_lim = EXEC_JERK_LIMIT_RAD_S3;
+    /* the worst joint: the largest planned speed against its acceleration limit */
+    int w = 0;
+    for (int k = 1; k < UR5E_DOF; k++)
+        if (c->limits.qd_max_rad_s[k] / c->limits.qdd_max_rad_s2[k] >
+            c->limits.qd_max_rad_s[w] / c->limits.qdd_max_rad_s2[w])
+            w = k;
+    const double v = EXEC_PLAN_LIMIT_FRACTION * c->limits.qd_max_rad_s[w] * F;
+    const double a = EXEC_PLAN_LIMIT_FRACTION * c->limits.qdd_max_rad_s2[w] * F * F;
+    const double j = EXEC_PLAN_LIMIT_FRACTION * c->limits.qddd_max_rad_s3[w] * F * F * F;
+    const double a_lim = c->limits.qdd_max_rad_s2[w], j_lim = c->limits.qddd_max_rad_s3[w];
     for (int k = 1; k <= EXEC_PAUSE_RAMP_STEPS; k++) {
         const double T = k * EXEC_PAUSE_RAMP_STEP_S;
         int ok = 1;
@@ -138,14 +144,16 @@ int exec_core_init_scaled(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *t
     double T_ft[16];
     wpf_tcp_transform(plan, T_ft);
     jctrl_params_default(&c->jc, T_ft);
+    const ur_model_t *arm = wpf_plan_model(plan);   /* the plan's robot line: limits and kinematics */
+    jctrl_params_set_model(&c->jc, arm);
 
     gripper_params_t gp;
     gripper_params_default(&gp);
     for (int j = 0; j < UR5E_DOF; j++) {
-        c->limits.q_min_rad[j] = UR5E_JOINT_MIN_RAD[j];
-        c->limits.q_max_rad[j] = UR5E_JOINT_MAX_RAD[j];
-        c->limits.qd_max_rad_s[j] = UR5E_JOINT_VEL_LIMIT_RAD_S;
-        c->limits.qdd_max_rad_s2[j] = UR5E_JOINT_ACC_LIMIT_RAD_S2;
+        c->limits.q_min_rad[j] = arm->q_min_rad[j];
+        c->limits.q_max_rad[j] = arm->q_max_rad[j];
+        c->limits.qd_max_rad_s[j] = arm->qd_max_rad_s[j];
+        c->limits.qdd_max_rad_s2[j] = arm->qdd_max_rad_s2[j];
         c->limits.qddd_max_rad_s3[j] = EXEC_JERK_LIMIT_RAD_S3;
         c->limits.following_max_rad[j] = EXEC_FOLLOWING_BOUND_RAD;
     }
@@ -157,8 +165,8 @@ int exec_core_init_scaled(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *t
     double vmax[UR5E_DOF], amax[UR5E_DOF], jmax[UR5E_DOF];
     const double F = speed_scale;
     for (int j = 0; j < UR5E_DOF; j++) {
-        vmax[j] = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_VEL_LIMIT_RAD_S * F;
-        amax[j] = EXEC_PLAN_LIMIT_FRACTION * UR5E_JOINT_ACC_LIMIT_RAD_S2 * F * F;
+        vmax[j] = EXEC_PLAN_LIMIT_FRACTION * arm->qd_max_rad_s[j] * F;
+        amax[j] = EXEC_PLAN_LIMIT_FRACTION * arm->qdd_max_rad_s2[j] * F * F;
         jmax[j] = EXEC_PLAN_LIMIT_FRACTION * EXEC_JERK_LIMIT_RAD_S3 * F * F * F;
     }
     if (traj_plan_build2(plan, vmax, amax, jmax, F, traj, err) != 0) return -1;

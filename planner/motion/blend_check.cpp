@@ -12,11 +12,12 @@
 
 namespace plan {
 
-void plan_joint_limits(tc_limits_t &lim) {
+// The plan's arm's limits, as the executive takes them (exec_core_init.c).
+static void plan_joint_limits(const ur_model_t *m, tc_limits_t &lim) {
     lim.dim = UR5E_DOF;
     for (int j = 0; j < UR5E_DOF; ++j) {
-        lim.vel[j] = TC_PLAN_LIMIT_FRACTION * UR5E_JOINT_VEL_LIMIT_RAD_S;
-        lim.acc[j] = TC_PLAN_LIMIT_FRACTION * UR5E_JOINT_ACC_LIMIT_RAD_S2;
+        lim.vel[j] = TC_PLAN_LIMIT_FRACTION * m->qd_max_rad_s[j];
+        lim.acc[j] = TC_PLAN_LIMIT_FRACTION * m->qdd_max_rad_s2[j];
         lim.jerk[j] = TC_PLAN_LIMIT_FRACTION * UR5E_JOINT_JERK_LIMIT_RAD_S3;
         lim.dev[j] = TC_BLEND_DEV_RAD;
     }
@@ -26,7 +27,7 @@ void plan_joint_limits(tc_limits_t &lim) {
 // when every blend is free. wp[0] is the step's start.
 int MotionKit::blend_hit(const std::vector<std::array<double, TC_MAX_DOF>> &wp, const Moment &m) {
     tc_limits_t lim;
-    plan_joint_limits(lim);
+    plan_joint_limits(arm_.model(), lim);
     std::vector<tc_piece_t> pc(TC_JOINT_PIECES_MAX(wp.size()));
     int np = 0;
     double dur = 0.0;
