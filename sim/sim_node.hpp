@@ -222,6 +222,9 @@ private:
 
     // Gripper status.
     uint8_t grip_status_ = 0;
+    // EFF frames carry the mean torque since the previous one.
+    double eff_t_prev_s_ = 0;                       // sim time of the last EFF sample [s]
+    std::array<double, UR5E_DOF> eff_int_prev_{};   // torque integral then [N m s]
     double stall_since_s_ = -1;       // sim time the stall condition began, -1 when not
 
     uint32_t last_overrun_total_ = 0;

@@ -11,6 +11,7 @@
 
 extern "C" {
 #include "kin/gripper.h"
+#include "soma/soma.h"
 }
 
 namespace scene {
@@ -40,7 +41,7 @@ struct Scene {
     int version = 1;
     std::string name;
     std::string path;                    // file it was read from
-    double cube = 0.030;                 // edge of one Soma cell [m]
+    double cube = SOMA_CUBE_EDGE_DEFAULT_M;  // edge of one Soma cell [m]
     std::string robot_model = "ur5e";
     Eigen::Isometry3d robot_base = Eigen::Isometry3d::Identity();  // base in world
     std::array<double, 6> home{};        // [rad]
