@@ -29,7 +29,8 @@ enum {
     EXEC_FAULT_SINGULARITY = 8,
     EXEC_FAULT_GRIP = 9,
     EXEC_FAULT_CAN_IO = 10,
-    EXEC_FAULT_ABORT = 11
+    EXEC_FAULT_ABORT = 11,
+    EXEC_FAULT_CONTACT = 12          /* external joint torque over its bound (supervise_contact) */
 };
 
 /* Operator commands: the LCM executive_command_t CMD_* values. */
@@ -43,6 +44,8 @@ typedef struct {
     double q_rad[UR5E_DOF];           /* measured joint positions [rad] */
     double qd_rad_s[UR5E_DOF];        /* measured joint velocities [rad/s] (25 Hz frames) */
     double effort_nm[UR5E_DOF];       /* measured joint torques [N m] (25 Hz frames) */
+    uint16_t effort_counter;          /* SYNC counter of the newest complete effort sample */
+    uint32_t effort_seq;              /* complete effort samples received so far [count] */
     double grip_width_m;              /* measured opening [m] */
     double grip_rotation_rad;         /* measured pad rotation [rad] */
     double grip_force_n;              /* measured grip force [N] */

@@ -59,6 +59,7 @@ typedef struct {
     latency_t lat;                   /* --latency-out histograms */
     latency_out_t lat_out;
     supervise_t sup;
+    supervise_contact_t contact;     /* contact detection (supervise.h) */
     timing_stats_t ts;
     int rt_active;                   /* SCHED_FIFO taken (rt.h) */
     int cpu_latency_fd;              /* the PM QoS request while the loop runs (rt.h), -1 when not held */
@@ -262,6 +263,8 @@ static void supervise_tick(run_ctx_t *c, int64_t now_ns)
         apply_fault(c, &f);
     c->can.emcy_pending = 0;
     if (supervise_feedback(&c->sup, c->fb.fresh, fsm_is_terminal(c->core.fsm.state), &f)) apply_fault(c, &f);
+    if (supervise_contact(&c->contact, &c->fb, c->core.held_piece, supervise_contact_judged(&c->core), &f))
+        apply_fault(c, &f);
     if (c->sup.started || c->core.fsm.state != FSM_INIT) return;
     char why[128];
     switch (supervise_startup(&c->sup, now_ns, c->can.nodes, c->fb.valid, &f, why, sizeof why)) {
@@ -399,6 +402,7 @@ static void run_loop(run_ctx_t *c)
     const int64_t t_start_ns = can_io_now_ns();
     supervise_init(&c->sup, c->opt->lockstep, c->opt->heartbeat_timeout_ms, c->opt->feedback_timeout_ms,
                    c->period_ns, t_start_ns);
+    if (supervise_contact_init(&c->contact, c->dt) != 0) c->io_failed = 1;   /* cannot fail with the built-in table */
     c->deadline_ns = t_start_ns;
     for (;;) {
         /* 1. Wait for the tick: the clock (real time) or the feedback to the last SYNC (lockstep). */
@@ -448,6 +452,11 @@ static void report(run_ctx_t *c)
            (long long)c->sup.feedback_missing_run_max, (long long)c->can.rx_frames, (long long)c->can.rx_rejected,
            (long long)c->can.rx_stale, (long long)c->can.rx_overflow, (long long)c->can.tx_frames,
            (long long)c->lcm.publish_errors);
+    const supervise_contact_t *m = &c->contact;
+    printf("executive: contact residual max J1..J6 %.3f %.3f %.3f %.3f %.3f %.3f N m, TCP force sideways %.2f N, "
+           "vertical %.2f N, moment %.3f N m (%.2f of the bound) over %ld effort samples\n", m->residual_max_n_m[0],
+           m->residual_max_n_m[1], m->residual_max_n_m[2], m->residual_max_n_m[3], m->residual_max_n_m[4],
+           m->residual_max_n_m[5], m->force_xy_max_n, m->force_z_max_n, m->moment_max_n_m, m->ratio_max, m->samples);
     fflush(stdout);
 }
 
