@@ -453,10 +453,13 @@ static void report(run_ctx_t *c)
            (long long)c->can.rx_stale, (long long)c->can.rx_overflow, (long long)c->can.tx_frames,
            (long long)c->lcm.publish_errors);
     const supervise_contact_t *m = &c->contact;
-    printf("executive: contact residual max J1..J6 %.3f %.3f %.3f %.3f %.3f %.3f N m, TCP force sideways %.2f N, "
-           "vertical %.2f N, moment %.3f N m (%.2f of the bound) over %ld effort samples\n", m->residual_max_n_m[0],
-           m->residual_max_n_m[1], m->residual_max_n_m[2], m->residual_max_n_m[3], m->residual_max_n_m[4],
-           m->residual_max_n_m[5], m->force_xy_max_n, m->force_z_max_n, m->moment_max_n_m, m->ratio_max, m->samples);
+    printf("executive: contact residual max J1..J6 %.3f %.3f %.3f %.3f %.3f %.3f N m (%.2f of the bound) over %ld "
+           "effort samples; TCP sideways / vertical / moment, one sample and sustained: near %.2f %.2f %.3f / %.2f %.2f "
+           "%.3f, free %.2f %.2f %.3f / %.2f %.2f %.3f [N, N, N m]\n", m->residual_max_n_m[0], m->residual_max_n_m[1],
+           m->residual_max_n_m[2], m->residual_max_n_m[3], m->residual_max_n_m[4], m->residual_max_n_m[5], m->ratio_max,
+           m->samples, m->peak[0][0], m->peak[0][1], m->peak[0][2], m->sustained[0][0], m->sustained[0][1],
+           m->sustained[0][2], m->peak[1][0], m->peak[1][1], m->peak[1][2], m->sustained[1][0], m->sustained[1][1],
+           m->sustained[1][2]);
     fflush(stdout);
 }
 

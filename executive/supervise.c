@@ -159,6 +159,15 @@ static double contact_ratio(supervise_contact_t *m)
     if (fxy > m->force_xy_max_n) m->force_xy_max_n = fxy;
     if (fz > m->force_z_max_n) m->force_z_max_n = fz;
     if (mom > m->moment_max_n_m) m->moment_max_n_m = mom;
+    const double part[3] = {fxy, fz, mom};
+    const int li = m->window_judged == SUP_CONTACT_FREE;
+    for (int k = 0; k < 3; k++) {
+        if (part[k] > m->peak[li][k]) m->peak[li][k] = part[k];
+        const double both = part[k] < m->prev_part[k] ? part[k] : m->prev_part[k];
+        if (m->prev_level == m->window_judged && both > m->sustained[li][k]) m->sustained[li][k] = both;
+        m->prev_part[k] = part[k];
+    }
+    m->prev_level = m->window_judged;
     const int free = m->window_judged == SUP_CONTACT_FREE;
     const double bxy = free ? EXEC_CONTACT_FREE_FORCE_XY_N : EXEC_CONTACT_FORCE_XY_N;
     const double bz = free ? EXEC_CONTACT_FREE_FORCE_Z_N : EXEC_CONTACT_FORCE_Z_N;
@@ -237,10 +246,12 @@ int supervise_contact(supervise_contact_t *m, const exec_feedback_t *fb, char he
     m->have_eff_prev = 1;
     if (!have_window) {
         m->windows_skipped++;
+        m->prev_level = SUP_CONTACT_OFF;
         return 0;
     }
     if (!m->window_judged) {
         m->over_s = 0.0;
+        m->prev_level = SUP_CONTACT_OFF;
         return 0;
     }
     m->samples++;

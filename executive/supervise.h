@@ -110,6 +110,12 @@ typedef struct {
     double force_xy_max_n;           /* largest sideways TCP force while checked [N] */
     double force_z_max_n;            /* largest vertical one [N] */
     double moment_max_n_m;           /* largest TCP moment [N m] */
+    /* By level (0 near the parts, 1 free motion) and part (sideways [N],
+     * vertical [N], moment [N m]): the largest in one sample, and the
+     * largest the persistence sees (the smaller of two consecutive ones). */
+    double peak[2][3], sustained[2][3];
+    double prev_part[3];             /* the last judged sample's parts */
+    int prev_level;                  /* its SUP_CONTACT_*, OFF when the last sample was not judged */
     double ratio_max;                /* largest residual / bound while checked [1] */
     long samples;                    /* samples checked [count] */
     long windows_skipped;            /* samples whose window had a missing tick [count] */
