@@ -43,7 +43,7 @@ first_fault() { grep -m1 'executive: FAULT' "$out/$1/executive.log" || true; }
 
 replay clean scenes/formation1.yaml; rc=$?
 if [ $rc -eq 0 ] && grep -q 'executive: DONE' "$out/clean/executive.log" && [ -z "$(first_fault clean)" ]; then
-  echo "ok - clean replay: DONE, no contact fault ($(grep -o 'TCP force.*' "$out/clean/executive.log"))"
+  echo "ok - clean replay: DONE, no contact fault ($(grep -o 'one sample and sustained.*' "$out/clean/executive.log"))"
 else
   echo "not ok - clean replay: DONE, no contact fault: rc $rc; $(first_fault clean) $(tail -n 1 "$out/clean.log")"; fail=1
 fi
