@@ -81,7 +81,7 @@
 #define EXEC_CONTACT_FORCE_Z_N          20.0   /* vertical TCP force: a piece set down bears on its support (~40 N for one sample) [N] */
 #define EXEC_CONTACT_MOMENT_N_M         2.0    /* TCP moment: that load off the TCP [N m] */
 /* In free motion (joint segments: transfers). */
-#define EXEC_CONTACT_FREE_FORCE_XY_N    3.0    /* the model error of fast transfers, ~1.8 N sustained [N] */
+#define EXEC_CONTACT_FREE_FORCE_XY_N    1.6    /* the model error of fast transfers: 1.35 N sustained [N] */
 #define EXEC_CONTACT_FREE_FORCE_Z_N     1.5    /* [N] */
 #define EXEC_CONTACT_FREE_MOMENT_N_M    1.0    /* [N m] */
 #define EXEC_CONTACT_DLS_LAMBDA         0.05   /* damping of the torque-to-wrench solve [m/rad] */
