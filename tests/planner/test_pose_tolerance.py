@@ -5,7 +5,7 @@ lists read from common/soma/soma.c): 0.5 mm + MM + DEG x the farthest cell
 corner from a piece's origin. At the default (1 mm / 1 deg) every bundled
 formation plans (seed 1), the plan is deterministic and accepted by the
 independent checker (plan_check) and by executive --check; a tolerance the
-hand cannot keep exits 3 naming the piece and the stage, never a plan; a
+hand cannot keep exits 3 naming the piece and the stage (or 4, proved impossible), never a plan; a
 malformed option exits 2. Env: BIN (default $BUILD/bin, BUILD default build)."""
 import math
 import os
@@ -84,11 +84,17 @@ def main():
         check(pc.returncode == 0 and ex.returncode == 0, case + ": checks of " + os.path.basename(sc), "%s: plan_check %d (%s), executive --check %d (%s)" % (
             os.path.basename(sc), pc.returncode, pc.stdout[-200:], ex.returncode, ex.stdout[-200:]))
 
-    case = "a tolerance the hand cannot keep: exit 3 naming piece and stage, no plan written"
+    # Exit 3 when the search gives up (piece and stage named), or exit 4 when
+    # the task layer's certificate proves no grasp keeps it ("impossible:
+    # piece X ...", planner/README.md): never a plan.
+    case = "a tolerance the hand cannot keep: exit 3 or 4 naming the piece, no plan written"
     out = os.path.join(tmp, "none.wpf")
     r = run([scenes[0], "-o", out, "--pose-tolerance", "3", "3"])
-    check(r.returncode == 3, case + ": exit 3", "exit %d (expected 3): %s" % (r.returncode, r.stderr[-300:]))
-    check(re.search(r"piece [A-Z], stage \d+", r.stderr), case + ": piece and stage named", "no piece and stage named: %s" % r.stderr[-300:])
+    check(r.returncode in (3, 4), case + ": exit 3 or 4", "exit %d: %s" % (r.returncode, r.stderr[-300:]))
+    named = (re.search(r"piece [A-Z], stage \d+", r.stderr) if r.returncode == 3 else
+             re.search(r"^impossible: piece [A-Z] .*can pick it at its start", r.stderr, re.M))
+    check(named, case + ": the piece named (and the stage, or why it is impossible)",
+          "not named: %s" % r.stderr[-300:])
     check(not os.path.exists(out), case + ": no plan file", "a plan was written")
 
     case = "malformed --pose-tolerance: exit 2"
