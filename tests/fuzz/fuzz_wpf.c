@@ -38,11 +38,14 @@ static void check_quat(const double q[4], const char *what)
         broken(what);
 }
 
+/* The plan's arm (its robot line), set by check_plan before any joint check. */
+static const ur_model_t *g_arm;
+
 static void check_joints(const double q[UR5E_DOF], const char *what)
 {
     check_finite(q, UR5E_DOF, what);
     for (int j = 0; j < UR5E_DOF; j++)
-        if (q[j] < UR5E_JOINT_MIN_RAD[j] || q[j] > UR5E_JOINT_MAX_RAD[j])
+        if (q[j] < g_arm->q_min_rad[j] || q[j] > g_arm->q_max_rad[j])
             broken(what);
 }
 
@@ -53,8 +56,10 @@ static int is_piece(char c)
 
 static void check_plan(const wpf_plan_t *p)
 {
-    if (memchr(p->robot, '\0', sizeof p->robot) == NULL || strcmp(p->robot, "ur5e") != 0)
-        broken("robot is not \"ur5e\"");
+    if (memchr(p->robot, '\0', sizeof p->robot) == NULL || (g_arm = ur_model_by_name(p->robot)) == NULL)
+        broken("robot is not a model of common/kin/ur_model.h");
+    if (wpf_plan_model(p) != g_arm)
+        broken("wpf_plan_model disagrees with the robot line");
     if (memchr(p->scene, '\0', sizeof p->scene) == NULL)
         broken("scene name not NUL-terminated");
     check_finite(p->tcp_p_m, 3, "tcp position not finite");
