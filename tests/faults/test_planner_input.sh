@@ -48,17 +48,19 @@ bad unknown_piece "pieces[0].piece" "unknown piece 'X'" "piece: X" "X"
 bad unknown_key "pieces[0].colour" "unknown key" "colour:" "c"
 bad out_of_reach "pieces[0].goal" "out of reach" "goal:" "{"
 
-# Infeasible: exit 3, piece and stage named, within the time limit.
+# Infeasible: the task layer proves it (exit 4, an "impossible:" line naming
+# the piece, planner/README.md), within the time limit; exit 3 (not found)
+# would also be honest but this cage is in the proof's reach.
 limit=5
 f=$dir/caged.yaml out=$tmp/caged.wpf
 rm -f "$out"
 t0=$(date +%s.%N)
 msg=$("$planner" "$f" -o "$out" --time-limit "$limit" --seed 1 2>&1 >/dev/null); rc=$?
 el=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
-msg=$(echo "$msg" | grep 'no plan' | tail -n 1)
-[ "$rc" = 3 ] && ok "caged: exit 3 (infeasible)" || nok "caged: exit 3 (infeasible)" "exit $rc: $msg"
-[[ "$msg" =~ piece\ L,\ stage\ [0-9]+: ]] && ok "caged: message names the piece and the stage" \
-  || nok "caged: message names the piece and the stage" "got: $msg"
+msg=$(echo "$msg" | grep -E '^impossible:|no plan' | tail -n 1)
+[ "$rc" = 4 ] && ok "caged: exit 4 (proved impossible)" || nok "caged: exit 4 (proved impossible)" "exit $rc: $msg"
+[[ "$msg" =~ ^impossible:\ piece\ L\ .*:\ none\ of\ its\ [0-9]+\ grasps ]] && ok "caged: the proof names the piece and why" \
+  || nok "caged: the proof names the piece and why" "got: $msg"
 awk -v e="$el" -v l="$limit" 'BEGIN { exit !(e <= l + 2) }' && ok "caged: answered within the ${limit} s time limit (${el} s)" \
   || nok "caged: answered within the ${limit} s time limit" "${el} s"
 [ ! -e "$out" ] && ok "caged: no plan file left" || nok "caged: no plan file left" "$out exists"

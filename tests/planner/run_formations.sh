@@ -6,7 +6,7 @@
 #   - determinism: the same seed twice gives a byte-identical plan, two
 #     different seeds give different plans;
 #   - bad input exits 2 with the scene error, a goal out of the arm's reach
-#     among it (exit 2 naming pieces[0].goal; infeasible scenes, exit 3, are
+#     among it (exit 2 naming pieces[0].goal; infeasible scenes, exit 4 when proved, are
 #     tests/faults/test_planner_input.sh's caged scene);
 #   - the baseline (--algorithm baseline) plans one formation, checked alike.
 # Runs two planners at a time. Usage: run_formations.sh [SEEDS] (default 20).
