@@ -233,10 +233,13 @@ static step_result_t step_line(exec_core_t *c, const exec_feedback_t *fb, exec_s
     if (info.pos_err_m > c->tracking_pos_max_m) c->tracking_pos_max_m = info.pos_err_m;
     if (info.rot_err_rad > c->tracking_rot_max_rad) c->tracking_rot_max_rad = info.rot_err_rad;
     /* Jerk: the controller limits velocity and acceleration; the change of
-     * acceleration per tick is clamped here to the planned jerk (per joint,
-     * inside the acceleration limit, which the previous tick respected). */
+     * acceleration per tick is clamped here to the planned jerk of speed
+     * scale 1 (per joint, inside the acceleration limit, which the previous
+     * tick respected). Not the scaled one: at --speed-scale 0.05 that is F^3
+     * = 1/8000 of it, and the feedback could not correct a 5 mm error. */
     for (int j = 0; j < UR5E_DOF && rc == JCTRL_OK; j++) {
-        const double jd = c->traj->jerk_max_rad_s3[j] * c->dt, amax = c->jc.qdd_max_rad_s2[j];
+        const double jd = EXEC_PLAN_LIMIT_FRACTION * c->limits.qddd_max_rad_s3[j] * c->dt;
+        const double amax = c->jc.qdd_max_rad_s2[j];
         double a = (qd[j] - c->sp.qd_rad_s[j]) / c->dt;
         const double lo = c->sp.qdd_rad_s2[j] - jd, hi = c->sp.qdd_rad_s2[j] + jd;
         a = a < lo ? lo : (a > hi ? hi : a);

@@ -332,6 +332,11 @@ def load_plan(path):
             elif kw == "to" and block["kind"] == "line":
                 v = _floats(args, 7, path, ln, "to")
                 block["to"] = pose_from_quat(v[:3], v[3:])
+            elif kw == "contact" and block["kind"] == "line":
+                # which end of the line touches (common/wpf/FORMAT.md); the executive times it
+                if len(args) != 1 or args[0] not in ("start", "end", "both", "none"):
+                    raise VizError(f"{path}:{ln}: contact: expected start, end, both or none")
+                block["contact"] = args[0]
             else:
                 raise VizError(f"{path}:{ln}: unexpected '{kw}' inside a {block['kind']} block")
             continue
