@@ -23,10 +23,7 @@ static int validate_line(exec_core_t *c, const wpf_segment_t *seg, const double 
     wpf_line_target(seg, T1);
     kin_mat_inv(c->jc.T_flange_tcp, T_tcp_flange);
     if (line_ref_init(&lr, T0, T1, seg->speed_m_s) != 0) {
-        err->line = seg->line;
-        err->col = 1;
-        snprintf(err->msg, sizeof err->msg, "line segment: non-finite start or target pose");
-        return -1;
+        return wpf_error_set(err, seg->line, 1, "line segment: non-finite start or target pose");
     }
     /* Walk from the start (the planned configuration) to the target. */
     double q_prev[UR5E_DOF];
@@ -36,12 +33,9 @@ static int validate_line(exec_core_t *c, const wpf_segment_t *seg, const double 
         line_ref_eval(&lr, s, 0.0, T_ref, tw);
         kin_mat_mul(T_ref, T_tcp_flange, T_fl);
         if (ur_ik_nearest(c->jc.model, T_fl, q_prev, q) != 0) {
-            err->line = seg->line;
-            err->col = 1;
-            snprintf(err->msg, sizeof err->msg,
-                     "line segment not reachable along its length: no IK solution within the limits at s = %.3f",
-                     s);
-            return -1;
+            return wpf_error_set(err, seg->line, 1,
+                                 "line segment not reachable along its length: no IK solution within the limits at s = %.3f",
+                                 s);
         }
         double step = 0.0;
         for (int j = 0; j < UR5E_DOF; j++) {
@@ -51,23 +45,17 @@ static int validate_line(exec_core_t *c, const wpf_segment_t *seg, const double 
             if (d > dq_ds_max[j]) dq_ds_max[j] = d;
         }
         if (step > EXEC_LINE_CHECK_MAX_STEP_RAD) {
-            err->line = seg->line;
-            err->col = 1;
-            snprintf(err->msg, sizeof err->msg,
-                     "line segment needs a joint jump of %.3g rad at s = %.3f (no continuous IK branch from its "
-                     "start; expected at most %g rad per 1/%d of the line)",
-                     step, s, EXEC_LINE_CHECK_MAX_STEP_RAD, EXEC_LINE_CHECK_SAMPLES);
-            return -1;
+            return wpf_error_set(err, seg->line, 1,
+                                 "line segment needs a joint jump of %.3g rad at s = %.3f (no continuous IK branch from its "
+                                 "start; expected at most %g rad per 1/%d of the line)",
+                                 step, s, EXEC_LINE_CHECK_MAX_STEP_RAD, EXEC_LINE_CHECK_SAMPLES);
         }
         double sig = jctrl_sigma_min(&c->jc, q);
         if (sig < EXEC_LINE_SIGMA_ACCEPT) {
-            err->line = seg->line;
-            err->col = 1;
-            snprintf(err->msg, sizeof err->msg,
-                     "singular target: line segment passes near a singularity at s = %.3f (sigma_min %.3g, "
-                     "expected at least %g)",
-                     s, sig, EXEC_LINE_SIGMA_ACCEPT);
-            return -1;
+            return wpf_error_set(err, seg->line, 1,
+                                 "singular target: line segment passes near a singularity at s = %.3f (sigma_min %.3g, "
+                                 "expected at least %g)",
+                                 s, sig, EXEC_LINE_SIGMA_ACCEPT);
         }
         memcpy(q_prev, q, sizeof q_prev);
     }
@@ -76,12 +64,9 @@ static int validate_line(exec_core_t *c, const wpf_segment_t *seg, const double 
     for (int j = 0; j < UR5E_DOF; j++)
         if (fabs(q_prev[j] - seg->q_target_rad[j]) > dmax) dmax = fabs(q_prev[j] - seg->q_target_rad[j]);
     if (dmax > 1e-3) {
-        err->line = seg->q_line;
-        err->col = 1;
-        snprintf(err->msg, sizeof err->msg,
-                 "line segment's q is not on the IK branch reached continuously from its start (differs by %.3g rad)",
-                 dmax);
-        return -1;
+        return wpf_error_set(err, seg->q_line, 1,
+                             "line segment's q is not on the IK branch reached continuously from its start (differs by %.3g rad)",
+                             dmax);
     }
     return 0;
 }
@@ -129,10 +114,7 @@ int exec_core_init_scaled(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *t
 {
     memset(c, 0, sizeof *c);
     if (!(speed_scale > 0.0 && speed_scale <= 1.0)) {   /* also NaN */
-        err->line = 0;
-        err->col = 0;
-        snprintf(err->msg, sizeof err->msg, "speed scale %g outside (0, 1]", speed_scale);
-        return -1;
+        return wpf_error_set(err, 0, 0, "speed scale %g outside (0, 1]", speed_scale);
     }
     c->plan = plan;
     c->traj = traj;
@@ -189,10 +171,7 @@ int exec_core_init_scaled(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *t
             wpf_line_target(s, T1);
             if (line_ref_init(&lr, T0, T1, s->speed_m_s) != 0 ||
                 traj_line_pieces(traj, plan, i, lr.length_m, lr.angle_rad, dq_ds) != 0) {
-                err->line = s->line;
-                err->col = 1;
-                snprintf(err->msg, sizeof err->msg, "cannot time this line segment (common/traj)");
-                return -1;
+                return wpf_error_set(err, s->line, 1, "cannot time this line segment (common/traj)");
             }
             memcpy(q_prev, s->q_target_rad, sizeof q_prev);
         }

@@ -18,18 +18,12 @@ int plan_load(const char *path, wpf_plan_t *plan, wpf_error_t *err)
         const wpf_segment_t *s = &plan->segments[i];
         if (s->kind != WPF_SEG_GRIP) continue;
         if (s->width_m > gp.width_max_m) {
-            err->line = s->line;
-            err->col = 1;
-            snprintf(err->msg, sizeof err->msg, "grip width %.9g m exceeds the gripper's w_max %.9g m",
-                     s->width_m, gp.width_max_m);
-            return WPF_ESYNTAX;
+            return wpf_error_set(err, s->line, 1, "grip width %.9g m exceeds the gripper's w_max %.9g m",
+                                 s->width_m, gp.width_max_m);
         }
         if (s->rotation_rad > gp.rot_limit_rad || s->rotation_rad < -gp.rot_limit_rad) {
-            err->line = s->line;
-            err->col = 1;
-            snprintf(err->msg, sizeof err->msg, "grip rotation %.9g rad exceeds the pad limit +-%.9g rad",
-                     s->rotation_rad, gp.rot_limit_rad);
-            return WPF_ESYNTAX;
+            return wpf_error_set(err, s->line, 1, "grip rotation %.9g rad exceeds the pad limit +-%.9g rad",
+                                 s->rotation_rad, gp.rot_limit_rad);
         }
     }
     return WPF_OK;

@@ -136,20 +136,14 @@ int traj_plan_build(const wpf_plan_t *plan, const double vel_max_rad_s[UR5E_DOF]
         tp->first_interval[i] = tp->num_intervals;
         for (int w = 0; w < s->num_waypoints; w++) {
             if (tp->num_intervals >= WPF_MAX_WAYPOINTS) {   /* cannot happen: one interval per waypoint */
-                err->line = s->line;
-                err->col = 1;
-                snprintf(err->msg, sizeof err->msg, "too many joint intervals: WPF_MAX_WAYPOINTS = %d exceeded",
-                         WPF_MAX_WAYPOINTS);
-                return -1;
+                return wpf_error_set(err, s->line, 1, "too many joint intervals: WPF_MAX_WAYPOINTS = %d exceeded",
+                                     WPF_MAX_WAYPOINTS);
             }
             traj_interval_t *iv = &tp->intervals[tp->num_intervals];
             const double *qw = plan->waypoints_rad[s->first_waypoint + w];
             if (traj_interval_from(iv, q_prev, qw, vel_max_rad_s, acc_max_rad_s2) != 0) {
-                err->line = s->line;
-                err->col = 1;
-                snprintf(err->msg, sizeof err->msg, "cannot time-parameterise waypoint %d of this joint segment",
-                         w + 1);
-                return -1;
+                return wpf_error_set(err, s->line, 1, "cannot time-parameterise waypoint %d of this joint segment",
+                                     w + 1);
             }
             tp->total_duration_s += iv->profile.duration;
             tp->num_intervals++;

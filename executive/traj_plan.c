@@ -143,10 +143,7 @@ int traj_plan_build2(const wpf_plan_t *plan, const double vel_max_rad_s[UR5E_DOF
                                             : 0;
         if (cap == 0) continue;
         if (tp->num_pieces + cap > TRAJ_MAX_PIECES) {   /* cannot happen: TRAJ_MAX_PIECES covers the parser's capacities */
-            err->line = s->line;
-            err->col = 1;
-            snprintf(err->msg, sizeof err->msg, "too many trajectory pieces: TRAJ_MAX_PIECES = %d", TRAJ_MAX_PIECES);
-            return -1;
+            return wpf_error_set(err, s->line, 1, "too many trajectory pieces: TRAJ_MAX_PIECES = %d", TRAJ_MAX_PIECES);
         }
         ts->first_piece = tp->num_pieces;
         ts->cap_pieces = cap;
@@ -155,10 +152,7 @@ int traj_plan_build2(const wpf_plan_t *plan, const double vel_max_rad_s[UR5E_DOF
             const traj_interval_t *iv = &tp->intervals[tp->first_interval[i]];
             for (int w = 0; w < s->num_waypoints; w++) ts->trapezoid_s += iv[w].profile.duration;
             if (traj_joint_pieces(tp, plan, i, q_prev) != 0) {
-                err->line = s->line;
-                err->col = 1;
-                snprintf(err->msg, sizeof err->msg, "cannot time this joint segment (common/traj)");
-                return -1;
+                return wpf_error_set(err, s->line, 1, "cannot time this joint segment (common/traj)");
             }
             memcpy(q_prev, plan->waypoints_rad[s->first_waypoint + s->num_waypoints - 1], sizeof q_prev);
         } else {

@@ -109,6 +109,15 @@ typedef struct {
 #define WPF_ESYNTAX  -1   /* the text is not a valid plan (err says where and why) */
 #define WPF_EIO      -2   /* the file could not be read (err.msg has the errno text) */
 
+/* Fills err (line, column, printf-style message) and returns WPF_ESYNTAX:
+ * the parser's and every later check of a plan (kinematics, the executive's
+ * load-time checks) report through it. */
+int wpf_error_set(wpf_error_t *err, int line, int col, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
 /* Parse len bytes of text (need not be NUL-terminated). Returns WPF_OK or
  * WPF_ESYNTAX with err filled. plan is fully overwritten. */
 int wpf_parse_buffer(const char *text, size_t len, wpf_plan_t *plan, wpf_error_t *err);

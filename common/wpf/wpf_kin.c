@@ -32,13 +32,10 @@ int wpf_check_kinematics(const wpf_plan_t *plan, wpf_error_t *err)
         wpf_line_target(s, T_to);
         kin_pose_error(T_fk, T_to, &pos_err_m, &rot_err_rad);
         if (!(pos_err_m <= WPF_FK_TOL_M) || !(rot_err_rad <= WPF_FK_TOL_RAD)) {
-            err->line = s->to_line;
-            err->col = 1;
-            snprintf(err->msg, sizeof err->msg,
-                     "line target inconsistent with its q (line %d) through FK and tcp: position error %.3g m, "
-                     "orientation error %.3g rad, expected within %g m / %g rad",
-                     s->q_line, pos_err_m, rot_err_rad, WPF_FK_TOL_M, WPF_FK_TOL_RAD);
-            return WPF_ESYNTAX;
+            return wpf_error_set(err, s->to_line, 1,
+                                 "line target inconsistent with its q (line %d) through FK and tcp: position error %.3g m, "
+                                 "orientation error %.3g rad, expected within %g m / %g rad",
+                                 s->q_line, pos_err_m, rot_err_rad, WPF_FK_TOL_M, WPF_FK_TOL_RAD);
         }
     }
     return WPF_OK;

@@ -11,15 +11,30 @@
 #include <stdlib.h>
 #include <string.h>
 
+static int error_vset(wpf_error_t *err, int line, int col, const char *fmt, va_list ap)
+{
+    err->line = line;
+    err->col = col;
+    vsnprintf(err->msg, sizeof err->msg, fmt, ap);
+    return WPF_ESYNTAX;
+}
+
+int wpf_error_set(wpf_error_t *err, int line, int col, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    const int rc = error_vset(err, line, col, fmt, ap);
+    va_end(ap);
+    return rc;
+}
+
 int wpfp_fail(parser_t *ps, int line, int col, const char *fmt, ...)
 {
     va_list ap;
-    ps->err->line = line;
-    ps->err->col = col;
     va_start(ap, fmt);
-    vsnprintf(ps->err->msg, sizeof ps->err->msg, fmt, ap);
+    const int rc = error_vset(ps->err, line, col, fmt, ap);
     va_end(ap);
-    return WPF_ESYNTAX;
+    return rc;
 }
 
 int wpfp_tok_is(const token_t *t, const char *word)
