@@ -10,6 +10,15 @@
  *       Ir / N is the instruction count of one tick. Prints one JSON line with
  *       the compute time per tick (mean, p50, p99).
  *
+ *   exec_bench load PLAN --count N
+ *       N times the executive's load-time preparation, exec_core_init(): the
+ *       parameterisation of every segment (traj_plan_time) and the IK walk
+ *       that validates every line; and N times the parameterisation alone,
+ *       traj_plan_time() under the executive's limits (exec_plan_limits).
+ *       Prints one JSON line with min / median / max of each in ms of the
+ *       thread's CPU time (issue
+ *       16's target: the parameterisation in 20 ms or less per plan).
+ *
  * The loop itself (wake-up latency, compute time with the CAN and LCM I/O,
  * heap calls) is measured on the real executive: build/bin/executive
  * --latency-out FILE under bench/alloc_count.so (bench.py section 2). */
@@ -31,6 +40,7 @@
 /* ---- storage (static: nothing on the heap) --------------------------------- */
 #define CPU_BINS 50000             /* compute-time histogram: 20 ns bins, 0 .. 1 ms */
 #define CPU_BIN_NS 20
+#define LOAD_RUNS_MAX 1000         /* load mode: samples kept for the median */
 #define KINDS 4                    /* joint, line, grip, other (events, holding) */
 static const char *const KIND_NAMES[KINDS] = {"joint", "line", "grip", "other"};
 
@@ -38,16 +48,25 @@ static wpf_plan_t g_plan;
 static traj_plan_t g_traj;
 static exec_core_t g_core;
 static int64_t g_cpu_hist[CPU_BINS];          /* [count] per 20 ns of compute; last bin = overflow */
+static int64_t g_load_ns[LOAD_RUNS_MAX];      /* [ns] one exec_core_init() each */
+static int64_t g_param_ns[LOAD_RUNS_MAX];     /* [ns] one traj_plan_time() each */
 
-static int64_t now_ns(void)
+static int64_t clock_ns(clockid_t id, const char *id_name)
 {
     struct timespec ts;
-    if (clock_gettime(CLOCK_MONOTONIC, &ts) != 0) {
-        perror("exec_bench: clock_gettime(CLOCK_MONOTONIC)");
+    if (clock_gettime(id, &ts) != 0) {
+        fprintf(stderr, "exec_bench: clock_gettime(%s): %s\n", id_name, strerror(errno));
         exit(1);
     }
     return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
 }
+
+static int64_t now_ns(void) { return clock_ns(CLOCK_MONOTONIC, "CLOCK_MONOTONIC"); }
+
+/* The load mode's clock: this thread's CPU time, so that a loaded host
+ * (other processes on the cores) does not count; the robot loads a plan
+ * before its loop starts, on a core of its own. */
+static int64_t cpu_ns(void) { return clock_ns(CLOCK_THREAD_CPUTIME_ID, "CLOCK_THREAD_CPUTIME_ID"); }
 
 static int kind_of_current(const exec_core_t *c)
 {
@@ -111,7 +130,8 @@ static int64_t pct_from_hist(const int64_t *h, int bins, int64_t total, double q
 static void usage(void)
 {
     fprintf(stderr,
-            "usage: exec_bench ticks PLAN --kind joint|line|grip|other|all --count N [--rate HZ]\n");
+            "usage: exec_bench ticks PLAN --kind joint|line|grip|other|all --count N [--rate HZ]\n"
+            "       exec_bench load PLAN --count N\n");
 }
 
 static int parse_double(const char *what, const char *s, double lo, double hi, double *out)
@@ -180,6 +200,45 @@ static int run_ticks(double rate_hz, const char *kind_name, long count)
     return done == count ? 0 : 1;
 }
 
+static int cmp_i64(const void *a, const void *b)
+{
+    const int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;
+    return (x > y) - (x < y);
+}
+
+static int run_load(double rate_hz, long count)
+{
+    if (count > LOAD_RUNS_MAX) {
+        fprintf(stderr, "exec_bench: load --count %ld: at most %d\n", count, LOAD_RUNS_MAX);
+        return 2;
+    }
+    double vmax[UR5E_DOF], amax[UR5E_DOF], jmax[UR5E_DOF];
+    exec_plan_limits(wpf_plan_model(&g_plan), 1.0, vmax, amax, jmax);
+    for (long i = 0; i < count; i++) {
+        wpf_error_t err;
+        int64_t t0 = cpu_ns();
+        int rc = exec_core_init(&g_core, &g_plan, &g_traj, 1.0 / rate_hz, &err);
+        g_load_ns[i] = cpu_ns() - t0;
+        if (rc == 0) {
+            t0 = cpu_ns();
+            rc = traj_plan_time(&g_plan, vmax, amax, jmax, 1.0, &g_traj, &err);
+            g_param_ns[i] = cpu_ns() - t0;
+        }
+        if (rc != 0) {
+            fprintf(stderr, "exec_bench: load: plan line %d: %s\n", err.line, err.msg);
+            return 1;
+        }
+    }
+    qsort(g_load_ns, (size_t)count, sizeof g_load_ns[0], cmp_i64);
+    qsort(g_param_ns, (size_t)count, sizeof g_param_ns[0], cmp_i64);
+    printf("{\"mode\": \"load\", \"clock\": \"thread cpu time\", \"runs\": %ld, \"segments\": %d, \"init_min_ms\": %.3f, "
+           "\"init_median_ms\": %.3f, \"init_max_ms\": %.3f, \"param_min_ms\": %.3f, \"param_median_ms\": %.3f, "
+           "\"param_max_ms\": %.3f}\n",
+           count, g_plan.num_segments, g_load_ns[0] / 1e6, g_load_ns[count / 2] / 1e6, g_load_ns[count - 1] / 1e6,
+           g_param_ns[0] / 1e6, g_param_ns[count / 2] / 1e6, g_param_ns[count - 1] / 1e6);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 3) {
@@ -188,7 +247,7 @@ int main(int argc, char **argv)
     }
     const char *mode = argv[1], *plan_path = argv[2], *kind = "all";
     double rate = EXEC_RATE_DEFAULT_HZ, count = 0;
-    if (strcmp(mode, "ticks") != 0) {
+    if (strcmp(mode, "ticks") != 0 && strcmp(mode, "load") != 0) {
         fprintf(stderr, "exec_bench: unknown mode '%s' (the loop is measured on build/bin/executive --latency-out)\n",
                 mode);
         usage();
@@ -215,8 +274,9 @@ int main(int argc, char **argv)
         return 2;
     }
     if (count <= 0) {
-        fprintf(stderr, "exec_bench: ticks needs --count N\n");
+        fprintf(stderr, "exec_bench: %s needs --count N\n", mode);
         return 2;
     }
+    if (strcmp(mode, "load") == 0) return run_load(rate, (long)count);
     return run_ticks(rate, kind, (long)count);
 }

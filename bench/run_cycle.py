@@ -30,9 +30,11 @@ ISSUE16_BEFORE_S = {"formation1": 65.0, "formation2": 62.0, "formation3": 49.0, 
                     "formation5": 99.0}
 TARGET_FACTOR = 2.5      # robot time at least this much shorter than before (issue 16)
 TARGET_BOUND_RATIO = 1.3  # ... and within this factor of the bound
+TARGET_PARAM_MS = 20.0    # the parameterisation at plan load, per plan [ms]
+LOAD_RUNS = 20            # exec_bench load repetitions per plan
 
 
-def one(build, py, scene, seed, out):
+def one(build, py, scene, seed, out, exec_bench=None):
     name = os.path.splitext(os.path.basename(scene))[0]
     row = {"scene": name, "seed": seed}
     p, t_plan, rc, why = plan(build, scene, seed, out, [])
@@ -50,6 +52,16 @@ def one(build, py, scene, seed, out):
         return row
     tim = json.load(open(tj))
     row["predicted_s"] = tim["predicted_robot_time_s"]
+    if exec_bench and os.path.exists(exec_bench):
+        # The load-time cost: the parameterisation alone, and all of exec_core_init (it plus the lines' IK walk).
+        r = subprocess.run([exec_bench, "load", p, "--count", str(LOAD_RUNS)], stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, text=True)
+        if r.returncode == 0:
+            ld = json.loads(r.stdout)
+            row["param_median_ms"], row["param_max_ms"] = ld["param_median_ms"], ld["param_max_ms"]
+            row["init_median_ms"] = ld["init_median_ms"]
+        else:
+            row["load_error"] = r.stderr.strip()[-300:]
     bj = p[:-4] + ".bound.json"
     r = subprocess.run([py, os.path.join(REPO, "tools", "dev", "cycle_bound.py"), p, "--timing-json", tj,
                         "--json", bj], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -83,6 +95,7 @@ def one(build, py, scene, seed, out):
 
 def sweep(build, scenes, seeds, out, jobs=1, log=print):
     os.makedirs(out, exist_ok=True)
+    exec_bench = os.path.join(build, "bench", "exec_bench")
     build = snapshot(build, out)
     py = os.path.join(REPO, "build", "venv", "bin", "python")
     if not os.path.exists(py):
@@ -90,7 +103,7 @@ def sweep(build, scenes, seeds, out, jobs=1, log=print):
     todo = [(s, k) for s in scenes for k in seeds]
     rows = []
     with ThreadPoolExecutor(max_workers=max(1, jobs)) as ex:
-        for row in ex.map(lambda a: one(build, py, a[0], a[1], out), todo):
+        for row in ex.map(lambda a: one(build, py, a[0], a[1], out, exec_bench), todo):
             rows.append(row)
             log("cycle: %s seed %d: %s predicted %.1f s, sim %s s, bound %s s%s" % (
                 row["scene"], row["seed"], "ok" if row["ok"] else row["cls"], row.get("predicted_s", float("nan")),
@@ -118,6 +131,11 @@ def summarise(rows, seeds):
                "ratio_median": statistics.median(ratios) if ratios else None,
                "ratio_max": max(ratios) if ratios else None,
                "check_max_s": max((r.get("check_s", 0.0) for r in rs), default=None),
+               "param_max_ms": max((r["param_max_ms"] for r in rs if "param_max_ms" in r), default=None),
+               "param_median_ms": statistics.median([r["param_median_ms"] for r in rs if "param_median_ms" in r])
+               if any("param_median_ms" in r for r in rs) else None,
+               "init_median_ms": statistics.median([r["init_median_ms"] for r in rs if "init_median_ms" in r])
+               if any("init_median_ms" in r for r in rs) else None,
                "worst_pos_mm": max((r.get("max_pos_mm", 0.0) for r in rs), default=None),
                "worst_rot_deg": max((r.get("max_rot_deg", 0.0) or 0.0 for r in rs), default=None),
                "unplanned_contacts": sum(r.get("unplanned_contacts") or 0 for r in rs)}
@@ -141,15 +159,17 @@ def bench_cycle(cfg):
 def markdown(d):
     """The RESULTS.md table of the section."""
     out = ["| formation | before (issue, seed 1) | sim, seed 1 | x shorter | predicted | bound | sim / bound "
-           "(median, max) | assembled | worst error | --check time (max) |",
-           "|---|---|---|---|---|---|---|---|---|---|"]
+           "(median, max) | assembled | worst error | --check time (max) | parameterisation (median, max) | "
+           "load, all (median) |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     f = lambda v, fmt: (fmt % v) if isinstance(v, (int, float)) else "-"  # noqa: E731
     for e in d["table"]:
-        out.append("| %s | %s | %s | %s | %s | %s | %s, %s | %d/%d | %s mm / %s deg, %d contacts | %s |" % (
+        out.append("| %s | %s | %s | %s | %s | %s | %s, %s | %d/%d | %s mm / %s deg, %d contacts | %s | %s, %s | %s |" % (
             e["scene"], f(e["before_s"], "%.0f s"), f(e["sim_seed1_s"], "%.1f s"), f(e.get("speedup_seed1"), "%.2f"),
             f(e["predicted_seed1_s"], "%.1f s"), f(e["bound_seed1_s"], "%.1f s"), f(e["ratio_median"], "%.2f"),
             f(e["ratio_max"], "%.2f"), e["ok"], e["runs"], f(e["worst_pos_mm"], "%.3f"), f(e["worst_rot_deg"], "%.3f"),
-            e["unplanned_contacts"], f(e["check_max_s"], "%.3f s")))
+            e["unplanned_contacts"], f(e["check_max_s"], "%.3f s"), f(e.get("param_median_ms"), "%.1f ms"),
+            f(e.get("param_max_ms"), "%.1f ms"), f(e.get("init_median_ms"), "%.0f ms")))
     return "\n".join(out)
 
 
@@ -165,7 +185,9 @@ def cycle_md(C):
            "limits with the lines' zones at the zone speed (`tools/dev/cycle_bound.py`), and the assembly verdict "
            "(DONE, 2 mm / 2 deg, no unplanned contact). *Before*: issue 16's seed-1 measurement (old plans, old "
            "executive), quoted. *--check time*: the whole `executive --check` (parse, IK checks of every line, the "
-           "parameterisation, the JSON), an upper bound on the load-time cost of the parameterisation.", "",
+           "parameterisation, the JSON), an upper bound on the load-time cost of the parameterisation. "
+           "*Parameterisation*: `traj_plan_time` alone under the executive's limits, and *load, all*: the whole "
+           "`exec_core_init` (it plus the IK walk of every line), thread CPU time, %d runs each per plan (`exec_bench load`)." % LOAD_RUNS, "",
            "Seeds %s." % C["seeds"], "", markdown(C), "", "Command: `%s`" % C.get("cmd", "bench/run_cycle.py"), ""]
     rows = []
     for e in C["table"]:
@@ -176,6 +198,10 @@ def cycle_md(C):
         if e.get("ratio_max"):
             rows.append(("cycle: %s sim / bound, worst seed" % e["scene"], "%.2f" % e["ratio_max"],
                          "<= %.1f" % TARGET_BOUND_RATIO, e["ratio_max"] <= TARGET_BOUND_RATIO))
+    pm = [e["param_max_ms"] for e in C["table"] if e.get("param_max_ms") is not None]
+    if pm:
+        rows.append(("cycle: parameterisation at load, worst plan", "%.1f ms" % max(pm), "<= %.0f ms" % TARGET_PARAM_MS,
+                     max(pm) <= TARGET_PARAM_MS))
     n, ok = sum(e["runs"] for e in C["table"]), sum(e["ok"] for e in C["table"])
     rows.append(("cycle: assembled in physics", "%d/%d" % (ok, n), "100 %", ok == n))
     return md, rows

@@ -184,6 +184,10 @@ int exec_core_init(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *traj, do
  * F = 1. F outside (0, 1] is refused (-1, err->line 0). */
 int exec_core_init_scaled(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *traj, double dt, double speed_scale,
                           wpf_error_t *err);
+/* The joint limits the parameterisation runs under: the arm's limits x
+ * EXEC_PLAN_LIMIT_FRACTION, velocity x F, acceleration x F^2, jerk x F^3. */
+void exec_plan_limits(const ur_model_t *arm, double speed_scale, double vel_max_rad_s[UR5E_DOF],
+                      double acc_max_rad_s2[UR5E_DOF], double jerk_max_rad_s3[UR5E_DOF]);
 
 /* INIT -> READY: the first feedback arrived. Checks the arm is at the plan's
  * home (EXEC_HOME_TOL_RAD) and takes the measured state as the first

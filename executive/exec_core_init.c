@@ -104,6 +104,19 @@ static double pause_ramp_time(const exec_core_t *c)
     return EXEC_PAUSE_RAMP_STEPS * EXEC_PAUSE_RAMP_STEP_S;
 }
 
+void exec_plan_limits(const ur_model_t *arm, double speed_scale, double vel_max_rad_s[UR5E_DOF],
+                      double acc_max_rad_s2[UR5E_DOF], double jerk_max_rad_s3[UR5E_DOF])
+{
+    /* Speed scale: velocity x F, acceleration x F^2 is the same trajectory
+     * played 1/F times slower (q(t) becomes q(F t)). */
+    const double F = speed_scale;
+    for (int j = 0; j < UR5E_DOF; j++) {
+        vel_max_rad_s[j] = EXEC_PLAN_LIMIT_FRACTION * arm->qd_max_rad_s[j] * F;
+        acc_max_rad_s2[j] = EXEC_PLAN_LIMIT_FRACTION * arm->qdd_max_rad_s2[j] * F * F;
+        jerk_max_rad_s3[j] = EXEC_PLAN_LIMIT_FRACTION * arm->qddd_max_rad_s3[j] * F * F * F;
+    }
+}
+
 int exec_core_init(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *traj, double dt, wpf_error_t *err)
 {
     return exec_core_init_scaled(c, plan, traj, dt, 1.0, err);
@@ -142,15 +155,9 @@ int exec_core_init_scaled(exec_core_t *c, const wpf_plan_t *plan, traj_plan_t *t
     c->limits.grip_width_max_m = gp.width_max_m;
     c->limits.grip_rot_max_rad = gp.rot_limit_rad;
 
-    /* Speed scale: velocity x F, acceleration x F^2 is the same trajectory
-     * played 1/F times slower (q(t) becomes q(F t)). */
     double vmax[UR5E_DOF], amax[UR5E_DOF], jmax[UR5E_DOF];
     const double F = speed_scale;
-    for (int j = 0; j < UR5E_DOF; j++) {
-        vmax[j] = EXEC_PLAN_LIMIT_FRACTION * arm->qd_max_rad_s[j] * F;
-        amax[j] = EXEC_PLAN_LIMIT_FRACTION * arm->qdd_max_rad_s2[j] * F * F;
-        jmax[j] = EXEC_PLAN_LIMIT_FRACTION * arm->qddd_max_rad_s3[j] * F * F * F;
-    }
+    exec_plan_limits(arm, F, vmax, amax, jmax);
     if (traj_plan_time(plan, vmax, amax, jmax, F, traj, err) != 0) return -1;
     c->rate = 1.0;
     c->rate_from = c->rate_to = 1.0;

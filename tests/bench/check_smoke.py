@@ -216,6 +216,22 @@ def latency_out_bad_path(build, scratch):
           "exit %d: %s" % (res.returncode, res.stderr[-300:]))
 
 
+def exec_bench_load(exe):
+    """exec_bench load: the load-time preparation timed, and its bound on --count refused."""
+    plan = os.path.join(REPO, "tests", "wpf", "good", "one_piece.wpf")
+    r = subprocess.run([exe, "load", plan, "--count", "3"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        j = json.loads(r.stdout)
+    except ValueError:
+        j = {}
+    check(r.returncode == 0 and j.get("runs") == 3 and j.get("segments", 0) > 0 and
+          0 < j["param_min_ms"] <= j["param_median_ms"] <= j["param_max_ms"] and
+          0 < j["init_min_ms"] <= j["init_median_ms"] <= j["init_max_ms"],
+          "exec_bench load timed exec_core_init and traj_plan_time 3 times each", r.stdout + r.stderr[-200:])
+    r = subprocess.run([exe, "load", plan, "--count", "1001"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    check(r.returncode == 2 and "at most" in r.stderr, "exec_bench load refuses more runs than it keeps", r.stderr)
+
+
 def run_all(build, scratch, out):
     parser_unit()
     env = dict(os.environ)
@@ -369,6 +385,7 @@ def run_all(build, scratch, out):
     latency_out_lockstep(build, scratch)
     latency_out_bad_path(build, scratch)
     exe = os.path.join(build, "bench", "exec_bench")
+    exec_bench_load(exe)
     # callgrind cannot run an ASan binary (SAN=1): its instruction counts are
     # skipped then, everything else is still checked.
     asan = bench.built_with_asan(exe)
