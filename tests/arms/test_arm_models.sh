@@ -9,12 +9,9 @@
 # simulates the UR5e (formation1.yaml) ends in a fault naming both models,
 # before start-up (no motion), exit 1.
 set -u
-BIN=${BIN:-${BUILD:-build}/bin}
+. "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 OUT=${BUILD:-build}/test-logs/arm_models
 rm -rf "$OUT" && mkdir -p "$OUT"
-fails=0
-ok() { echo "ok - $1"; }
-nok() { echo "not ok - $1"; fails=$((fails + 1)); }
 
 verdict() {   # REPORT: the sim report's final errors within 2 mm / 2 deg, no unplanned contact
   python3 - "$1" <<'PY'
@@ -70,4 +67,4 @@ if [ -f "$OUT/ur10e.wpf" ]; then
 else
   nok "mismatch: no UR10e plan to refuse"
 fi
-exit $((fails > 0))
+tap_exit

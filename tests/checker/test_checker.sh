@@ -3,22 +3,19 @@
 # set of broken variants of it (so it can fail). The plan comes from the
 # planner at test time (formation3, seed 1).
 set -u
-cd "$(dirname "$0")/../.."
+. "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 # build dir from the Makefile (BUILD, build-san under SAN=1), default build
 build=${BUILD:-build}
 chk="$build/bin/plan_check --quiet"
 scene=scenes/formation3.yaml
 dir=$build/tests/checker
 mkdir -p "$dir"
-fails=0
-ok()  { echo "ok - $1"; }
-bad() { echo "not ok - $1"; fails=$((fails + 1)); }
 
 if ! "$build/bin/planner" "$scene" -o "$dir/good.wpf" --seed 1 --time-limit 60 2>"$dir/planner.log"; then
-  bad "planner produced a plan for $scene (see $dir/planner.log)"; exit 1
+  nok "planner produced a plan for $scene (see $dir/planner.log)"; exit 1
 fi
 if out=$($chk "$scene" "$dir/good.wpf" 2>&1); then ok "checker accepts the planner's plan: ${out#ok - }"
-else bad "checker accepts the planner's plan: $out"; fi
+else nok "checker accepts the planner's plan: $out"; fi
 
 # mutate FILE-OUT NAME PYTHON-EXPR-ON-LINES EXPECTED-SUBSTRING
 mutate() {
@@ -33,7 +30,7 @@ PY
   local out rc
   out=$($chk "$scene" "$f" 2>&1); rc=$?
   if [ $rc -ne 0 ] && grep -q -- "$expect" <<<"$out"; then ok "rejects $name ($expect)"
-  else bad "rejects $name: rc=$rc, wanted '$expect', got: $(head -c 300 <<<"$out")"; fi
+  else nok "rejects $name: rc=$rc, wanted '$expect', got: $(head -c 300 <<<"$out")"; fi
 }
 
 # a joint waypoint that swings the upper arm down into the table
@@ -66,4 +63,4 @@ p = L[i].split(); L[i] = " ".join(p[:3] + ["1"])' "not at the pose"
 # a truncated plan
 mutate truncated '
 L[:] = L[: len(L) // 2]' ""
-exit $((fails > 0))
+tap_exit

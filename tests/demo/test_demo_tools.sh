@@ -5,15 +5,12 @@
 #                                plan's pick events, errors from the report)
 #   tools/viz/replay_progress.py the progress line from a growing LCM log's tail
 set -u
-cd "$(dirname "${BASH_SOURCE[0]}")/../.." || exit 1
+. "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 B=${BUILD:-build}
 py=build/venv/bin/python   # the venv is always build/venv (tools/venv.sh), also under SAN=1
 [ -x "$py" ] || py=python3
 tmp=$(mktemp -d /tmp/demo_tools.XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
-fail=0
-ok() { echo "ok - $1"; }
-nok() { echo "not ok - $1: $2"; fail=1; }
 
 # --- demo_summary.py: piece L picked twice (one re-grasp), V once.
 cat >"$tmp/plan.wpf" <<'P'
@@ -82,4 +79,4 @@ PY
 else
   nok "replay_progress" "the lcm Python module is missing from $py (tools/venv.sh)"
 fi
-exit $fail
+tap_exit

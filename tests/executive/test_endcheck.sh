@@ -6,13 +6,10 @@
 # 4 mm before the pick (the sim's start pose moved along x, which the
 # parallel grip does not centre) must end the run with exit 4 naming it.
 set -u
-cd "$(dirname "${BASH_SOURCE[0]}")/../.." || exit 1
+. "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 build=${BUILD:-build}
 out=$build/tests/executive/endcheck
 rm -rf "$out" && mkdir -p "$out"
-fail=0
-ok() { echo "ok - $1"; }
-nok() { echo "not ok - $1: $2"; fail=1; }
 plan=$out/one_piece.wpf
 "$build/tests/hil/make_one_piece_plan" tests/hil/one_piece.yaml "$plan" 2>"$out/plangen.log" ||
   { nok "one-piece plan made" "$(cat "$out/plangen.log")"; exit 1; }
@@ -68,4 +65,4 @@ else nok "--verify require with --no-lcm: exit 4, said why" "exit $rc: $(tail -n
 if [ $? = 2 ] && grep -q -- "--verify: expected off, auto or require, got 'maybe'" "$out/badopt.log"; then
   ok "--verify with a bad mode: exit 2, named"
 else nok "--verify with a bad mode: exit 2, named" "$(cat "$out/badopt.log")"; fi
-exit $fail
+tap_exit

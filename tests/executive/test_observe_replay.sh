@@ -15,13 +15,10 @@
 #    run still assembles;
 #  - the plan without its tolerance line: corrections off, said so.
 set -u
-cd "$(dirname "${BASH_SOURCE[0]}")/../.." || exit 1
+. "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 build=${BUILD:-build}
 out=$build/tests/executive/observe
 rm -rf "$out" && mkdir -p "$out"
-fail=0
-ok() { echo "ok - $1"; }
-nok() { echo "not ok - $1: $2"; fail=1; }
 plain=$out/one_piece.wpf plan=$out/one_piece_tol.wpf
 "$build/tests/hil/make_one_piece_plan" tests/hil/one_piece.yaml "$plain" 2>"$out/plangen.log" ||
   { nok "one-piece plan made" "$(cat "$out/plangen.log")"; exit 1; }
@@ -89,4 +86,4 @@ replay untoleranced "$out/moved4.yaml" "$plain"
 if [ "$rc" = 4 ] && grep -q "observations not used: the plan has no tolerance line" "$log"; then
   ok "no tolerance line: the plan runs as planned, said so"
 else nok "no tolerance line: as planned" "exit $rc: $(tail -n 3 "$log" | tr '\n' ' ')"; fi
-[ $fail = 0 ]
+tap_exit

@@ -9,15 +9,12 @@
 #   out_of_reach.yaml: a goal 1.4 m from the base is a bad scene (exit 2
 #   naming pieces[0].goal and "out of reach"), not an infeasible task.
 set -u
-cd "$(dirname "${BASH_SOURCE[0]}")/../.." || exit 1
+. "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 B=${BUILD:-build}
 planner=$B/bin/planner
 dir=tests/faults/scenes
 tmp=$B/tests/faults/planner_input
 mkdir -p "$tmp"
-fail=0
-ok() { echo "ok - $1"; }
-nok() { echo "not ok - $1: $2"; fail=1; }
 
 # where FILE PATTERN CHAR: "LINE COL" of the first line matching PATTERN, COL
 # = the first CHAR on it (1-based).
@@ -65,4 +62,4 @@ awk -v e="$el" -v l="$limit" 'BEGIN { exit !(e <= l + 2) }' && ok "caged: answer
   || nok "caged: answered within the ${limit} s time limit" "${el} s"
 [ ! -e "$out" ] && ok "caged: no plan file left" || nok "caged: no plan file left" "$out exists"
 echo "# caged: $msg"
-exit $fail
+tap_exit

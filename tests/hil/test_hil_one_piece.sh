@@ -10,15 +10,12 @@
 # instruction-counted clock, on a host with vcan on the host's clock (a
 # host-clock VM too slow for the wall clock is reported as a skip).
 set -u
-cd "$(dirname "${BASH_SOURCE[0]}")/../.." || exit 1
+. "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 build=${BUILD:-build}   # the Makefile exports BUILD (build-san under SAN=1)
 out=$build/tests/hil/one_piece
 scene=tests/hil/one_piece.yaml
 plan=$out/one_piece.wpf
 rm -rf "$out" && mkdir -p "$out"
-fail=0
-ok() { echo "ok - $1"; }
-nok() { echo "not ok - $1: $2"; fail=1; }
 
 if ! "$build/tests/hil/make_one_piece_plan" "$scene" "$plan" 2>"$out/plangen.log"; then
   nok "one-piece plan generated" "$(cat "$out/plangen.log")"; exit 1
@@ -44,7 +41,7 @@ check() {
   else nok "$mode: executive DONE (exit 0)" "exit $exec_rc: $(grep -m2 -E 'FAULT|ESTOP|error' "$d/executive.log" | tr '\n' ' ')"; fi
   if [ "$sim_rc" = 0 ] && [ -f "$d/report.json" ]; then ok "$mode: sim exited 0 with a report"
   else nok "$mode: sim exited 0 with a report" "exit $sim_rc; $(tail -n 2 "$d/sim.log" | tr '\n' ' ')"; return; fi
-  python3 - "$d/report.json" "$mode" <<'PY' || fail=1
+  python3 - "$d/report.json" "$mode" <<'PY' || tap_fail
 import json, sys
 r = json.load(open(sys.argv[1])); mode = sys.argv[2]
 def res(ok, name, why):
@@ -88,4 +85,4 @@ if [ -f "$out/realtime/skipped" ]; then
 else
   check realtime
 fi
-exit $fail
+tap_exit

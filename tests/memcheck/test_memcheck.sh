@@ -5,21 +5,18 @@
 # clean when valgrind reports no error (its own --error-exitcode 99 is not
 # returned) and the program's own exit status is the expected one.
 set -u
-cd "$(dirname "$0")/../.."
+. "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 build=${BUILD:-build}
-fails=0
-ok()  { echo "ok - $1"; }
-bad() { echo "not ok - $1: $2"; fails=$((fails + 1)); }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
 if ! command -v valgrind >/dev/null; then
-  bad "valgrind installed" "not found (make deps)"; exit 1
+  nok "valgrind installed" "not found (make deps)"; exit 1
 fi
 
 # memcheck NAME WANT_RC CMD...: runs CMD under valgrind, checks errors and rc.
 memcheck() {
   local name=$1 want=$2; shift 2
-  if [ ! -x "$1" ]; then bad "memcheck $name" "$1 not built"; return; fi
+  if [ ! -x "$1" ]; then nok "memcheck $name" "$1 not built"; return; fi
   if ldd "$1" 2>/dev/null | grep -q 'libasan'; then
     ok "memcheck $name # SKIP $1 is built with ASan (SAN=1); valgrind cannot run it"; return
   fi
@@ -33,7 +30,7 @@ memcheck() {
   if [ "$rc" -eq "$want" ] && [ "${errs:-x}" = 0 ]; then
     ok "memcheck $name: 0 errors, ${inuse:-?} bytes in use at exit, exit $rc"
   else
-    bad "memcheck $name" "exit $rc (want $want), valgrind errors ${errs:-?}: $(grep -m3 -E '==[0-9]+== (Invalid|Conditional|Use of|[0-9,]+ bytes in)' "$log" | tr '\n' ' ')"
+    nok "memcheck $name" "exit $rc (want $want), valgrind errors ${errs:-?}: $(grep -m3 -E '==[0-9]+== (Invalid|Conditional|Use of|[0-9,]+ bytes in)' "$log" | tr '\n' ' ')"
     sed 's/^/# /' "$log" | head -60
     grep '^not ok' "$tmp/out" | sed 's/^/# inner: /'
   fi
@@ -45,4 +42,4 @@ for f in tests/wpf/good/*.wpf; do
 done
 first_bad=$(ls tests/wpf/bad/*.wpf | head -1)
 memcheck "executive --check $first_bad (rejected)" 2 "$build/bin/executive" --check "$first_bad"
-[ "$fails" -eq 0 ]
+tap_exit

@@ -9,12 +9,9 @@
 # every piece within 2 mm / 2 deg of its goal, no blow-up), with no
 # unplanned contact. Then the same seed gives the same plan, byte for byte.
 set -u
-BIN=${BIN:-${BUILD:-build}/bin}
+. "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 OUT=${BUILD:-build}/test-logs/own_parts
 rm -rf "$OUT" && mkdir -p "$OUT"
-fails=0
-ok() { echo "ok - $1"; }
-nok() { echo "not ok - $1"; fails=$((fails + 1)); }
 scene=scenes/own_parts.yaml plan=$OUT/own_parts.wpf
 
 if ! "$BIN/planner" "$scene" -o "$plan" --seed 1 >"$OUT/plan.log" 2>&1; then
@@ -79,4 +76,4 @@ if "$BIN/planner" "$scene" -o "$OUT/again.wpf" --seed 1 >"$OUT/again.log" 2>&1 &
 else
   nok "seed 1 again: a different plan (or the planner failed)"
 fi
-exit $((fails > 0))
+tap_exit

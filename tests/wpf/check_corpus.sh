@@ -8,12 +8,9 @@
 #    written by hand, see the corpus files);
 #  - a missing file: exit 2; bad usage: exit 2.
 set -u
-cd "$(dirname "$0")/../.."
+. "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 # build dir from the Makefile (BUILD, build-san under SAN=1), default build
 exe=${BUILD:-build}/bin/executive
-fails=0
-ok()  { echo "ok - $1"; }
-bad() { echo "not ok - $1: $2"; fails=$((fails + 1)); }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
 for f in tests/wpf/good/*.wpf; do
@@ -23,7 +20,7 @@ for f in tests/wpf/good/*.wpf; do
      grep -Eq "^predicted robot time: [0-9.]+ s " "$tmp/out" && [ ! -s "$tmp/err" ]; then
     ok "check good $f"
   else
-    bad "check good $f" "rc=$rc stdout='$(head -c 300 "$tmp/out")' stderr='$(head -c 300 "$tmp/err")'"
+    nok "check good $f" "rc=$rc stdout='$(head -c 300 "$tmp/out")' stderr='$(head -c 300 "$tmp/err")'"
   fi
 done
 
@@ -31,7 +28,7 @@ nbad=0
 for f in tests/wpf/bad/*.wpf; do
   nbad=$((nbad + 1))
   expect=$(head -n 1 "$f" | tr -d '\r' | sed -n 's/^# expect: //p')
-  if [ -z "$expect" ]; then bad "check bad $f" "no '# expect: LINE:COL: why' first line"; continue; fi
+  if [ -z "$expect" ]; then nok "check bad $f" "no '# expect: LINE:COL: why' first line"; continue; fi
   "$exe" --check "$f" >"$tmp/out" 2>"$tmp/err"; rc=$?
   got=$(cat "$tmp/err")
   n=$(wc -l <"$tmp/err")
@@ -39,17 +36,17 @@ for f in tests/wpf/bad/*.wpf; do
   if [ $rc -eq 2 ] && [ "$n" -eq 1 ] && [ "${got:0:${#want}}" = "$want" ] && [ ! -s "$tmp/out" ]; then
     ok "check bad $f"
   else
-    bad "check bad $f" "rc=$rc want prefix '$want' got '$got'"
+    nok "check bad $f" "rc=$rc want prefix '$want' got '$got'"
   fi
 done
-[ "$nbad" -ge 40 ] && ok "bad corpus has $nbad files" || bad "bad corpus size" "only $nbad files"
+[ "$nbad" -ge 40 ] && ok "bad corpus has $nbad files" || nok "bad corpus size" "only $nbad files"
 
 "$exe" --check tests/wpf/does-not-exist.wpf >/dev/null 2>"$tmp/err"; rc=$?
 if [ $rc -eq 2 ] && grep -q "does-not-exist.wpf: cannot open: No such file" "$tmp/err"; then
   ok "check missing file exits 2"
 else
-  bad "check missing file exits 2" "rc=$rc err='$(cat "$tmp/err")'"
+  nok "check missing file exits 2" "rc=$rc err='$(cat "$tmp/err")'"
 fi
 "$exe" --bogus >/dev/null 2>&1; rc=$?
-[ $rc -eq 2 ] && ok "bad usage exits 2" || bad "bad usage exits 2" "rc=$rc"
-[ $fails -eq 0 ]
+[ $rc -eq 2 ] && ok "bad usage exits 2" || nok "bad usage exits 2" "rc=$rc"
+tap_exit
