@@ -85,6 +85,19 @@ def own_parts(build, art, tmp):
         cells = {p["piece"]: sorted(tuple(c) for c in p["cells"]) for p in json.load(open(dump))["pieces"]}
     check(all(cells.get(n) == want[n] for n in want), "planner --dump-task carries each own part's cells",
           f"{cells}")
+    # The log of a run with own parts: piece_poses.csv has their columns.
+    log, summ, csvdir = (os.path.join(tmp, "own_parts" + x) for x in (".lcmlog", "_summary.json", "_csv"))
+    r = run([PY, os.path.join(here, "make_test_log.py"), scene_path, plan, "-o", log, "--rate", "20", "--summary", summ])
+    r2 = tool("lcmlog2csv.py", log, "-o", csvdir) if r.returncode == 0 else r
+    pp = []
+    if r2.returncode == 0 and os.path.exists(os.path.join(csvdir, "piece_poses.csv")):
+        with open(os.path.join(csvdir, "piece_poses.csv"), newline="") as fh:
+            pp = list(csv.DictReader(fh))
+    want_pos = json.load(open(summ))["last"][V.CHANNELS.SIM_PIECE_POSES]["positions"] if r.returncode == 0 else {}
+    got_pos = {p: [float(pp[-1].get(f"{p}_{c}") or "nan") for c in "xyz"] for p in want_pos} if pp else {}
+    check(pp and set(want) <= set(want_pos) and got_pos == want_pos,
+          "lcmlog2csv: piece_poses.csv has the own parts' columns, last positions exact",
+          f"{got_pos} vs {want_pos}; {r.stderr.strip()[-120:]} {r2.stderr.strip()[-120:]}")
     gpng = os.path.join(art, "own_parts_graph_I.png")
     r = tool("orientation_graph.py", dump, "--piece", "I", "-o", gpng)
     check(r.returncode == 0 and os.path.getsize(gpng) > 0, "orientation_graph.py draws own part I from the dump",

@@ -13,8 +13,10 @@ type that occurs:
                          position_cmd/velocity_cmd/position/velocity/effort
                          J1..J6 and the gripper fields
   executive_status.csv   one row per executive_status_t (state as a name too)
-  piece_poses.csv        one row per piece_poses_t; for each of V L T Z A B P
-                         x y z qw qx qy qz held at_rest (empty when absent)
+  piece_poses.csv        one row per piece_poses_t; for each of V L T Z A B P,
+                         then each of a scene's own parts seen in the log (in
+                         letter order), x y z qw qx qy qz held at_rest (empty
+                         when absent)
   sim_status.csv, executive_command.csv
 
 Every row starts with log_utime (the logger's receive time, us), channel and
@@ -57,9 +59,15 @@ def load_types():
 
 
 class Table:
-    def __init__(self, name, header, row_fn):
-        self.name, self.header, self.row_fn = name, header, row_fn
+    """A CSV's rows. `expand` (optional) turns the collected rows into the
+    final header and rows once the whole log is read, for columns that
+    depend on what the log holds (the own parts' names)."""
+    def __init__(self, name, header, row_fn, expand=None):
+        self.name, self.header, self.row_fn, self.expand = name, header, row_fn, expand
         self.rows = []
+
+    def final(self):
+        return self.expand(self.header, self.rows) if self.expand else (self.header, self.rows)
 
 
 def tables(types):
@@ -89,29 +97,32 @@ def tables(types):
 
     pp_cols = ["x", "y", "z", "qw", "qx", "qy", "qz", "held", "at_rest"]
 
-    skipped = set()   # own parts seen: said once on stderr, not dropped unremarked
-
     def pp_row(m):
         per = {}
         for j in range(max(0, min(int(m.count), 7))):
-            name = m.name[j]
-            per[name] = list(m.position[j]) + list(m.orientation[j]) + [m.held[j], m.at_rest[j]]
-            if name not in V.PIECE_NAMES and name not in skipped:
-                skipped.add(name)
-                print(f"lcmlog2csv: piece_poses: piece {name} is a scene's own part, which has no columns: "
-                      "its poses are not in piece_poses.csv", file=sys.stderr)
-        r = [m.sim_time, m.count]
-        for p in V.PIECE_NAMES:
-            r += per.get(p, [""] * len(pp_cols))
-        return r
-    pp_head = head + ["sim_time", "count"] + [f"{p}_{c}" for p in V.PIECE_NAMES for c in pp_cols]
+            per[m.name[j]] = list(m.position[j]) + list(m.orientation[j]) + [m.held[j], m.at_rest[j]]
+        return [m.sim_time, m.count, per]
+
+    def pp_expand(header, rows):
+        # The Soma letters always, then the own parts the log names.
+        own = sorted({n for r in rows for n in r[-1]} - set(V.PIECE_NAMES))
+        names = list(V.PIECE_NAMES) + own
+        out = []
+        for r in rows:
+            per = r[-1]
+            row = r[:-1]
+            for p in names:
+                row += per.get(p, [""] * len(pp_cols))
+            out.append(row)
+        return header + [f"{p}_{c}" for p in names for c in pp_cols], out
+    pp_head = head + ["sim_time", "count"]
 
     ss_fields = [f for f in sim_status_t.__slots__ if f != "utime"]
     ec_fields = [f for f in executive_command_t.__slots__ if f != "utime"]
     return {
         joint_state_t: Table("joint_state", js_head, js_row),
         executive_status_t: Table("executive_status", es_head, es_row),
-        piece_poses_t: Table("piece_poses", pp_head, pp_row),
+        piece_poses_t: Table("piece_poses", pp_head, pp_row, pp_expand),
         sim_status_t: Table("sim_status", head + ss_fields, lambda m: [getattr(m, f) for f in ss_fields]),
         executive_command_t: Table("executive_command", head + ec_fields + ["command_name"],
                                    lambda m: [getattr(m, f) for f in ec_fields] + [cmd_names.get(m.command, "?")]),
@@ -166,11 +177,13 @@ def convert(log_path, outdir, channel_re=None):
             continue
         path = os.path.join(outdir, tab.name + ".csv")
 
-        def w(tmp, tab=tab):
+        header, rows = tab.final()
+
+        def w(tmp, header=header, rows=rows):
             with open(tmp, "w", newline="") as fh:
                 cw = csv.writer(fh)
-                cw.writerow(tab.header)
-                for r in tab.rows:
+                cw.writerow(header)
+                for r in rows:
                     cw.writerow([_fmt(v) for v in r])
         V.write_atomically(path, w)
         written[tab.name] = len(tab.rows)
