@@ -12,8 +12,9 @@
 # 1 and 4 FAULT (no feedback for 51 ticks) while a piece is set down among
 # placed neighbours: an island of the hand and four pieces with ~24 contacts
 # costs ~230 us per step natively, ~3.5 ms on the 1 GIPS guest, for ~0.1 s.
-#   FORMATIONS="1 3"            a subset (default: all five and soma_cube_4, a whole
-#                               Soma cube whose first choice of order fails; a
+#   FORMATIONS="1 3"            a subset (default: all five, soma_cube_4, a whole
+#                               Soma cube whose first choice of order fails, and
+#                               own_parts, the scene with parts of its own; a
 #                               name other than a number is scenes/NAME.yaml)
 #   MODES="lockstep realtime"   the modes (default: lockstep)
 set -u
@@ -21,7 +22,7 @@ cd "$(dirname "$0")/.."
 out=build/validate
 mkdir -p "$out"
 fail=0
-for n in ${FORMATIONS:-1 2 3 4 5 soma_cube_4}; do
+for n in ${FORMATIONS:-1 2 3 4 5 soma_cube_4 own_parts}; do
   case "$n" in
     [0-9]*) n=formation$n ;;
   esac
