@@ -25,7 +25,9 @@
  *    fingers, as the planner's close commands assume), an opening move or a
  *    pure rotation REACHED.
  *  - Each SYNC n is answered with ARM_FB_POS_A/B/C and GRIP_FB, counter n;
- *    VEL/EFF when n crosses a 40 ms boundary of ticks (efforts 0).
+ *    VEL when n crosses a 40 ms boundary of ticks. No EFF: an ideal servo
+ *    has no load model, and zeros would read as the arm held by something
+ *    (the executive says contact detection is off without them).
  *  - Exits 0 when the executive closes an fd: link (seen on a read, or as
  *    EPIPE/ECONNRESET on a write) or on SIGINT/SIGTERM.
  *
@@ -198,10 +200,9 @@ static int answer_sync(int fd, const char *spec, peer_t *p, uint16_t n)
     if (send_encoded(fd, spec, ur5e_can_encode_grip_fb(&gf, &f[0]), f, 1, p) != 0) return -1;
     p->syncs++;
     if (p->syncs % p->aux_every == 0) {
-        double qd[UR5E_CAN_NUM_JOINTS], tau[UR5E_CAN_NUM_JOINTS] = {0};
+        double qd[UR5E_CAN_NUM_JOINTS];
         for (unsigned j = 0; j < UR5E_CAN_NUM_JOINTS; j++) qd[j] = (p->q_rad[j] - p->q_prev_rad[j]) / p->dt_s;
-        if (send_encoded(fd, spec, ur5e_can_encode_arm_feedback_vel(qd, n, f), f, UR5E_CAN_JOINT_TRIPLES, p) != 0 ||
-            send_encoded(fd, spec, ur5e_can_encode_arm_feedback_eff(tau, n, f), f, UR5E_CAN_JOINT_TRIPLES, p) != 0)
+        if (send_encoded(fd, spec, ur5e_can_encode_arm_feedback_vel(qd, n, f), f, UR5E_CAN_JOINT_TRIPLES, p) != 0)
             return -1;
     }
     return 0;

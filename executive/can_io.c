@@ -104,6 +104,15 @@ static void handle_frame(can_io_t *io, const struct can_frame *f)
         break;
     case UR5E_CAN_MSG_ARM_FB_EFF:
         for (int i = 0; i < 3; i++) io->effort_nm[3 * m.u.joint_eff.triple + i] = m.u.joint_eff.effort_nm[i];
+        /* a sample is complete when both triples with one counter arrived */
+        if (m.u.joint_eff.counter != io->eff_part_counter) io->eff_part_mask = 0;
+        io->eff_part_counter = m.u.joint_eff.counter;
+        io->eff_part_mask |= (uint8_t)(1u << m.u.joint_eff.triple);
+        if (io->eff_part_mask == (1u << UR5E_CAN_JOINT_TRIPLES) - 1u) {
+            io->effort_counter = m.u.joint_eff.counter;
+            io->effort_seq++;
+            io->eff_part_mask = 0;
+        }
         break;
     case UR5E_CAN_MSG_HEARTBEAT:
         if (m.u.heartbeat.node_id <= UR5E_CAN_NUM_NODES) {
@@ -183,6 +192,10 @@ void can_io_take_feedback(can_io_t *io, exec_feedback_t *fb)
 {
     *fb = io->latest;
     io->latest.fresh = 0;
+    /* the newest effort sample, also when it came after its position set */
+    memcpy(fb->effort_nm, io->effort_nm, sizeof fb->effort_nm);
+    fb->effort_counter = io->effort_counter;
+    fb->effort_seq = io->effort_seq;
 }
 
 static int send_frame(can_io_t *io, const struct can_frame *f, const char *what)

@@ -35,6 +35,10 @@ typedef struct {
     exec_feedback_t latest;          /* newest complete set (valid, fresh flags set) */
     double qd_rad_s[UR5E_DOF];       /* newest velocity frames [rad/s] */
     double effort_nm[UR5E_DOF];      /* newest effort frames [N m] */
+    uint16_t eff_part_counter;       /* counter of the effort triple(s) being assembled */
+    uint8_t eff_part_mask;           /* triples of it received (bit per triple) */
+    uint16_t effort_counter;         /* counter of the newest complete effort sample */
+    uint32_t effort_seq;             /* complete effort samples [count] */
 
     exec_node_t nodes[EXEC_NODE_TABLE_SIZE];       /* from the heartbeats, indexed by node id (supervise.h) */
 

@@ -34,7 +34,7 @@ enum {
     /* the arm node reports a model other than the plan's robot, or none
      * (executive_status_t allows codes above FAULT_ABORT) */
     EXEC_FAULT_ARM_MODEL = 12,
-    /* 13 is CONTACT's */
+    EXEC_FAULT_CONTACT = 13,         /* external joint torque over its bound (supervise_contact) */
     /* an observed piece (before its pick, or in the hand before its place)
      * off by more than the plan's tolerance, or its corrected line not
      * feasible (observe.h) */
@@ -52,6 +52,8 @@ typedef struct {
     double q_rad[UR5E_DOF];           /* measured joint positions [rad] */
     double qd_rad_s[UR5E_DOF];        /* measured joint velocities [rad/s] (25 Hz frames) */
     double effort_nm[UR5E_DOF];       /* measured joint torques [N m] (25 Hz frames) */
+    uint16_t effort_counter;          /* SYNC counter of the newest complete effort sample */
+    uint32_t effort_seq;              /* complete effort samples received so far [count] */
     double grip_width_m;              /* measured opening [m] */
     double grip_rotation_rad;         /* measured pad rotation [rad] */
     double grip_force_n;              /* measured grip force [N] */

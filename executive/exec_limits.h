@@ -87,6 +87,55 @@
 /* Lockstep default of --telemetry-every: UR5E_JOINT_STATE at this rate of loop time (LCM_CHANNELS.md floor) [Hz]. */
 #define EXEC_LOCKSTEP_TELEMETRY_MIN_HZ 100.0
 
+/* Contact detection, like a protective stop (supervise_contact, README
+ * "Contact detection"): the external torque residual = measured effort -
+ * the model's (common/kin/ur5e_dyn: gravity, inertia, the held piece), as
+ * the TCP wrench that explains it, over a bound in consecutive effort
+ * samples spanning EXEC_CONTACT_PERSIST_S is a CONTACT fault. Sized on the
+ * clean replays (README). */
+/* Near the parts (line segments outside their contact zones: approach,
+ * descent, lift; clean replays: 0.58 N / 0.62 N / 0.18 N m, README). */
+#define EXEC_CONTACT_FORCE_XY_N         1.5    /* sideways TCP force [N] */
+#define EXEC_CONTACT_FORCE_Z_N          5.0    /* vertical TCP force [N] */
+#define EXEC_CONTACT_MOMENT_N_M         1.0    /* TCP moment [N m] */
+/* In free motion (joint segments: transfers). */
+#define EXEC_CONTACT_FREE_FORCE_XY_N    1.6    /* the model error of fast transfers: 1.35 N sustained [N] */
+#define EXEC_CONTACT_FREE_FORCE_Z_N     1.5    /* [N] */
+#define EXEC_CONTACT_FREE_MOMENT_N_M    1.0    /* [N m] */
+/* In a contact zone (a line's slow first / last TC_CONTACT_ZONE_M where the
+ * plan marks a contact, and the pick / place events): the held piece bears
+ * on its support. The arm's position servo and the table are both stiff, so
+ * a set-down to the exact resting height presses until the piece slips in
+ * the pads (0.5 um of interference is 40 N): measured 35.5 N, 0.89 of the
+ * grip's friction hold, proportional to the pad friction (README). That
+ * vertical force and its moment about the TCP are the planned contact. */
+#define EXEC_CONTACT_ZONE_PAD_MU        1.0    /* pad friction assumed for the hold (the sim's 1.0) [1] */
+#define EXEC_CONTACT_ZONE_MARGIN        1.25   /* over the hold [1] */
+#define EXEC_CONTACT_ZONE_FORCE_Z_N \
+    (EXEC_CONTACT_ZONE_MARGIN * 2.0 * EXEC_GRIP_FORCE_N * EXEC_CONTACT_ZONE_PAD_MU)   /* two pads: 50 N [N] */
+/* The press's moment about the TCP per newton: a force under the piece
+ * reaches 0.09 m at most (a cell corner 2.5 x 1.5 cells of 30 mm from the
+ * grasp), but clean set-downs measured up to 0.21 m (formation 1 seed 10,
+ * T; README "Contact detection": not explained). */
+#define EXEC_CONTACT_ZONE_LEVER_M       0.25   /* [m] */
+#define EXEC_CONTACT_ZONE_MOMENT_N_M    2.0    /* TCP moment without a press [N m] */
+/* Pressed, the piece turns a little in the pads and its foot drags on the
+ * support: a sideways force of part of the press (over EXEC_CONTACT_FORCE_XY_N). */
+#define EXEC_CONTACT_ZONE_DRAG_RATIO    0.25   /* [1] */
+#define EXEC_CONTACT_DLS_LAMBDA         0.05   /* damping of the torque-to-wrench solve [m/rad] */
+/* Joint by joint when that solve fails (not finite). */
+#define EXEC_CONTACT_RESIDUAL_BASE_N_M  15.0   /* joints 1-3 (base, shoulder, elbow) [N m] */
+#define EXEC_CONTACT_RESIDUAL_WRIST_N_M 3.0    /* joints 4-6 (wrists) [N m] */
+#define EXEC_CONTACT_PERSIST_S          0.07   /* over a bound at least this long [s] */
+#define EXEC_CONTACT_IMMEDIATE_RATIO     3.0    /* ... or this many times over it in one sample [1] */
+/* An arm node that sends no effort samples (ARM_FB_EFF) this long after
+ * start-up (25 Hz: 12 periods) has none: contact detection is off, said on
+ * stderr and in EXEC_STATUS, not a fault. [s] */
+#define EXEC_CONTACT_NO_EFFORT_S        0.5
+/* Per-tick model torques kept by SYNC counter: a power of two above the
+ * longest effort window (40 ms at 1 kHz = 40 ticks) [ticks]. */
+#define EXEC_CONTACT_HISTORY            64
+
 #define EXEC_STATUS_PERIOD_S     0.01     /* EXEC_STATUS at least this often [s] */
 
 /* End-of-run check against PIECE_OBSERVATIONS (endcheck.c). */

@@ -60,6 +60,7 @@ typedef struct {
     latency_t lat;                   /* --latency-out histograms */
     latency_out_t lat_out;
     supervise_t sup;
+    supervise_contact_t contact;     /* contact detection (supervise.h) */
     timing_stats_t ts;
     int rt_active;                   /* SCHED_FIFO taken (rt.h) */
     int cpu_latency_fd;              /* the PM QoS request while the loop runs (rt.h), -1 when not held */
@@ -167,6 +168,7 @@ static void fill_status(run_ctx_t *rc)
     st->fault_emcy_code = c->fault_emcy_code;
     st->fault_node = (int8_t)c->fault_node;
     st->fault_text = rc->fault_text;
+    st->contact_detection = (int8_t)rc->contact.detection;
 }
 
 static void add_latency(run_ctx_t *c, int64_t v_ns)
@@ -268,6 +270,13 @@ static void supervise_tick(run_ctx_t *c, int64_t now_ns)
         apply_fault(c, &f);
     c->can.emcy_pending = 0;
     if (supervise_feedback(&c->sup, c->fb.fresh, fsm_is_terminal(c->core.fsm.state), &f)) apply_fault(c, &f);
+    if (supervise_contact(&c->contact, &c->fb, c->core.held_piece, supervise_contact_judged(&c->core), &f))
+        apply_fault(c, &f);
+    if (supervise_contact_efforts(&c->contact, c->sup.started))
+        note(c, stderr,
+             "executive: contact detection OFF: the arm node sent no joint efforts (ARM_FB_EFF) in %g s after "
+             "start-up; no CONTACT fault can be raised in this run",
+             EXEC_CONTACT_NO_EFFORT_S);
     if (c->sup.started || c->core.fsm.state != FSM_INIT) return;
     switch (supervise_arm_model(&c->sup, now_ns, c->can.arm_model_code, wpf_plan_model(&c->plan), &f)) {
     case SUP_START_WAIT: return;
@@ -413,6 +422,8 @@ static void run_loop(run_ctx_t *c)
     const int64_t t_start_ns = can_io_now_ns();
     supervise_init(&c->sup, c->opt->lockstep, c->opt->heartbeat_timeout_ms, c->opt->feedback_timeout_ms,
                    c->period_ns, t_start_ns);
+    if (supervise_contact_init(&c->contact, wpf_plan_model(c->core.plan), c->dt) != 0)
+        c->io_failed = 1;   /* cannot fail: the plan's model was checked at load */
     c->deadline_ns = t_start_ns;
     for (;;) {
         /* 1. Wait for the tick: the clock (real time) or the feedback to the last SYNC (lockstep). */
@@ -470,6 +481,16 @@ static void report(run_ctx_t *c)
                o->max_off_m * 1e3, o->max_yaw_rad * 180.0 / M_PI, o->tol_m * 1e3, o->tol_rad * 180.0 / M_PI);
     else
         printf("executive: observations not used: the plan has no tolerance line (as planned)\n");
+    const supervise_contact_t *m = &c->contact;
+    printf("executive: contact detection %s; residual max J1..J6 %.3f %.3f %.3f %.3f %.3f %.3f N m (%.2f of the "
+           "bound) over %ld effort samples; TCP sideways / vertical / moment, one sample and sustained:",
+           m->detection == SUP_CONTACT_DETECTION_ON ? "on" : "OFF (no efforts)", m->residual_max_n_m[0],
+           m->residual_max_n_m[1], m->residual_max_n_m[2], m->residual_max_n_m[3], m->residual_max_n_m[4],
+           m->residual_max_n_m[5], m->ratio_max, m->samples);
+    static const char *const level_name[3] = {"zone", "near", "free"};
+    for (int l = 0; l < 3; l++)
+        printf(" %s %.2f %.2f %.3f / %.2f %.2f %.3f%s", level_name[l], m->peak[l][0], m->peak[l][1], m->peak[l][2],
+               m->sustained[l][0], m->sustained[l][1], m->sustained[l][2], l < 2 ? "," : " [N, N, N m]\n");
     fflush(stdout);
 }
 

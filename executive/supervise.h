@@ -9,6 +9,8 @@
 #include <stdint.h>
 
 #include "can/ur5e_can.h"
+#include "exec_core.h"
+#include "kin/ur5e_dyn.h"
 #include "kin/ur_model.h"
 
 /* One node as its heartbeats describe it. */
@@ -80,5 +82,88 @@ sup_start_t supervise_arm_model(const supervise_t *s, int64_t now_ns, int report
 
 sup_start_t supervise_startup(supervise_t *s, int64_t now_ns, const exec_node_t nodes[EXEC_NODE_TABLE_SIZE],
                               int fb_valid, sup_fault_t *f, char *why, size_t why_len);
+
+/* Contact detection (a protective stop): each tick the model's gravity and
+ * velocity torques at the measured state go into a ring by SYNC counter;
+ * each new effort sample (counter n, the previous n0) is compared with their
+ * mean over the ticks (n0, n] plus the inertial torque of the window's mean
+ * acceleration (velocities of ticks n0 and n), which is what the arm node's
+ * mean effort over the same ticks holds (CAN_PROTOCOL.md). The held piece is
+ * a payload at the TCP. The residual is judged as the TCP wrench that
+ * explains it (tau = J^T w). No allocation, no I/O. */
+typedef struct {
+    ur5e_dyn_model_t bare;           /* arm + gripper */
+    ur5e_dyn_model_t model;          /* the same with the held piece */
+    double tcp_in_flange_m[3];       /* where a held piece's mass is put [m] */
+    double T_flange_tcp[16];         /* the TCP in the flange frame (row-major) */
+    double wrench[6];                /* last residual as a TCP force [N] and moment [N m], base frame */
+    int wrench_valid;                /* 0 near a singularity */
+    double dt_s;                     /* loop period [s] */
+    char held;                       /* piece the model carries, 0 = none */
+    double tau_gv[EXEC_CONTACT_HISTORY][UR5E_DOF];  /* model torque without inertia, by counter % N [N m] */
+    double q[EXEC_CONTACT_HISTORY][UR5E_DOF];       /* measured q of that tick [rad] */
+    double qd[EXEC_CONTACT_HISTORY][UR5E_DOF];      /* its velocity by difference [rad/s] */
+    uint16_t ctr[EXEC_CONTACT_HISTORY];
+    uint8_t valid[EXEC_CONTACT_HISTORY];
+    double q_prev[UR5E_DOF];         /* measured q of the previous fresh set [rad] */
+    uint16_t ctr_prev;
+    int have_prev;
+    uint32_t eff_seq;                /* effort samples seen */
+    uint16_t eff_ctr_prev;           /* counter of the previous effort sample */
+    int have_eff_prev;
+    uint8_t judged[EXEC_CONTACT_HISTORY];           /* the tick was to be judged */
+    int window_judged;               /* SUP_CONTACT_* of the last window (its least judged tick) */
+    double over_s;                   /* time the residual has been over a bound [s] */
+    double residual_n_m[UR5E_DOF];   /* last residual [N m] */
+    double residual_max_n_m[UR5E_DOF];  /* largest |residual| while checked [N m] */
+    double force_xy_max_n;           /* largest sideways TCP force while checked [N] */
+    double force_z_max_n;            /* largest vertical one [N] */
+    double moment_max_n_m;           /* largest TCP moment [N m] */
+    /* By level (SUP_CONTACT_* - 1: contact zone, near the parts, free
+     * motion) and part (sideways [N], vertical [N], moment [N m]): the
+     * largest in one sample, and the largest the persistence sees (the
+     * smaller of two consecutive ones). */
+    double peak[3][3], sustained[3][3];
+    double prev_part[3];             /* the last judged sample's parts */
+    int prev_level;                  /* its SUP_CONTACT_*, OFF when the last sample was not judged */
+    double ratio_max;                /* largest residual / bound while checked [1] */
+    long samples;                    /* samples checked [count] */
+    long windows_skipped;            /* samples whose window had a missing tick [count] */
+    double no_effort_s;              /* loop time since start-up without any effort sample [s] */
+    int detection;                   /* SUP_CONTACT_DETECTION_* */
+} supervise_contact_t;
+
+/* Whether contact detection runs (EXEC_STATUS contact_detection). */
+enum { SUP_CONTACT_DETECTION_WAITING = 0, SUP_CONTACT_DETECTION_ON = 1, SUP_CONTACT_DETECTION_OFF_NO_EFFORTS = 2 };
+
+/* How a tick is judged (supervise_contact_judged), least first: not at all
+ * (grips, stopped), in a contact zone (the held piece may bear on its
+ * support: the line's slow zones the plan marks, pick and place events),
+ * near the parts (the rest of line segments) or in free motion (joint
+ * segments). */
+enum { SUP_CONTACT_OFF = 0, SUP_CONTACT_ZONE = 1, SUP_CONTACT_NEAR = 2, SUP_CONTACT_FREE = 3 };
+
+/* Returns 0, or -1 when the inertial table could not be built. */
+int supervise_contact_init(supervise_contact_t *m, const ur_model_t *arm, double dt_s);
+
+/* Once per tick with the tick's feedback, the piece in the hand (0 = none)
+ * and how this tick is judged (SUP_CONTACT_*, supervise_contact_judged); a
+ * sample is judged as the least judged tick of its window. Returns 1 with
+ * *f for a CONTACT fault. */
+int supervise_contact(supervise_contact_t *m, const exec_feedback_t *fb, char held_piece, int judge, sup_fault_t *f);
+
+/* Once per tick after supervise_contact (started: the start-up is over).
+ * Returns 1 once, when EXEC_CONTACT_NO_EFFORT_S passed after start-up
+ * without an effort sample: detection is off (SUP_CONTACT_DETECTION_OFF_*),
+ * the caller says so. */
+int supervise_contact_efforts(supervise_contact_t *m, int started);
+
+/* SUP_CONTACT_* for the core's present tick: OFF unless RUNNING or PAUSED,
+ * and in grip segments (closing on a piece on the table squeezes it against
+ * the table's friction until both pads bear: measured up to 9 N m at the
+ * shoulder, the grasp, not a collision); FREE in joint segments; ZONE in a
+ * line's contact zones (traj_seg_t zone_*_m, the settling at its end
+ * included) and pick / place events; NEAR else. */
+int supervise_contact_judged(const exec_core_t *c);
 
 #endif

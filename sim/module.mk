@@ -5,7 +5,7 @@
 #               tests link it directly (with $(LIB_CANPROTO))
 #   $(BIN)/sim  the program: $(LIB_SIM) + SocketCAN node + LCM publisher
 SIM_LIB_SRCS  := sim/sim_world.cpp sim/sim_step.cpp sim/sim_contacts.cpp sim/sim_monitor.cpp sim/sim_report.cpp sim/sim_node.cpp \
-                 sim/sim_perturb.cpp sim/sim_grip_status.cpp
+                 sim/sim_perturb.cpp sim/sim_grip_status.cpp sim/sim_hand.cpp
 SIM_MAIN_SRCS := sim/sim_main.cpp sim/sim_can.cpp sim/sim_lcm.cpp
 LIB_SIM       := $(LIBDIR)/libsim.a
 

@@ -228,6 +228,7 @@ void World::merge_and_create_contacts()
         }
         dJointID j = dJointCreateContact(world_, contact_group_, &ct);
         dJointAttach(j, c.b1, c.b2);
+        if (wrist_ && (c.b1 == wrist_ || c.b2 == wrist_)) palm_contact_feedback(j, c.b1);
         stats_.contacts_made++;
         monitor_.touch(t1->body_id, t2->body_id, c.geom.depth);
     }
@@ -259,6 +260,7 @@ void World::update_anchors()
 void World::collide()
 {
     num_raw_ = 0;
+    num_palm_fb_ = 0;
     dSpaceCollide(space_, this, &World::near_callback);
     merge_and_create_contacts();
 }

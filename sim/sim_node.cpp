@@ -89,7 +89,15 @@ void Node::send_feedback(uint16_t counter, bool aux, FrameSink &out)
     } else {
         c_.encode_errors++;
     }
-    if (ur5e_can_encode_arm_feedback_eff(a.torque_n_m.data(), counter, f3) == UR5E_CAN_OK) {
+    // EFF: the mean motor torque since the last EFF sample (CAN_PROTOCOL.md).
+    double eff[UR5E_DOF];
+    const double span_s = w_.time_s() - eff_t_prev_s_;
+    for (int i = 0; i < UR5E_DOF; i++) {
+        eff[i] = span_s > 0 ? (a.torque_int_n_m_s[i] - eff_int_prev_[i]) / span_s : a.torque_n_m[i];
+        eff_int_prev_[i] = a.torque_int_n_m_s[i];
+    }
+    eff_t_prev_s_ = w_.time_s();
+    if (ur5e_can_encode_arm_feedback_eff(eff, counter, f3) == UR5E_CAN_OK) {
         for (unsigned k = 0; k < UR5E_CAN_JOINT_TRIPLES; k++) send(f3[k], out);
     } else {
         c_.encode_errors++;

@@ -99,10 +99,12 @@ void World::step()
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
     apply_controls();
     if (wrist_) update_wrist();
+    apply_hand_wrench();
     monitor_.begin_step(time_s_ + params_.step_s);
     update_anchors();
     collide();
     dWorldStep(world_, params_.step_s);
+    read_hand_wrench();
     dJointGroupEmpty(contact_group_);
     time_s_ += params_.step_s;
     stats_.steps++;
@@ -157,6 +159,7 @@ void World::read_state()
         arm_.torque_n_m[i] = (t + hinge_arm_pre_[i].cross(f)).dot(hinge_axis_pre_[i]);
     }
     if (stats_.steps == 0) arm_.torque_n_m.fill(0.0);  // no step has applied any yet
+    for (int i = 0; i < UR5E_DOF; i++) arm_.torque_int_n_m_s[i] += arm_.torque_n_m[i] * params_.step_s;
 
     const double p0 = dJointGetSliderPosition(slider_[0]), p1 = dJointGetSliderPosition(slider_[1]);
     const double r0 = dJointGetSliderPositionRate(slider_[0]), r1 = dJointGetSliderPositionRate(slider_[1]);

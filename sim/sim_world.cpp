@@ -60,6 +60,8 @@ World::World(const scene::Scene &scene, const WorldParams &params, double grippe
                                  scene_.obstacles.size() + PART_MAX_CELLS * scene_.pieces.size();
     tags_.reserve(geom_capacity);
     geoms_.reserve(geom_capacity);
+    palm_fb_.assign((size_t)std::max(0, params_.palm_contact_feedback_capacity), dJointFeedback{});
+    palm_fb_is_b1_.assign(palm_fb_.size(), 0);
     raw_.resize((size_t)params_.contact_capacity);
     order_.resize((size_t)params_.contact_capacity);
     patch_.resize((size_t)params_.contact_capacity);

@@ -23,8 +23,10 @@
 
 extern "C" {
 #include "kin/gripper.h"
+#include "kin/ur5e_dyn.h"
 #include "kin/ur5e_geom.h"
 #include "kin/ur5e_kin.h"
+#include "soma/soma.h"
 }
 
 namespace sim {
@@ -36,7 +38,7 @@ struct WorldParams {
     double step_s = 1e-3;              // physics step h [s] (1 kHz)
     double world_erp = 0.2;            // world error reduction parameter [-]
     double world_cfm = 1e-8;           // world constraint force mixing [-]; 1e-10 gave LCP failures
-    double gravity_m_s2 = 9.81;        // magnitude, along world -z [m/s^2]
+    double gravity_m_s2 = UR5E_GRAVITY_M_S2;  // magnitude, along world -z [m/s^2]
     // --- contacts ---
     double contact_mu = 1.0;           // Coulomb friction coefficient (dContactApprox1) [-]
     double contact_soft_erp = 0.2;     // contact ERP [-]
@@ -82,7 +84,7 @@ struct WorldParams {
     double blowup_through_table_m = 0.05;  // piece this far below the table's top, over the table [m]
     double surface_layer_m = 0.0;      // dWorldSetContactSurfaceLayer [m] (0 as in the notes)
     // --- pieces ---
-    double piece_density_kg_m3 = 700.0;// wood
+    double piece_density_kg_m3 = SOMA_DENSITY_KG_M3;  // wood (common/soma)
     // Cell geoms are piece_shrink_m shorter than the cell edge sideways, so
     // that neighbours touch without interpenetrating (a gap of
     // piece_shrink_m), and full height along the piece axis that is vertical
@@ -126,9 +128,16 @@ struct WorldParams {
     // does not feel a held piece's ~1 N). false: palm geoms on link 6 and the
     // sliders jointed to it (one island).
     bool kinematic_wrist = true;
-    double palm_mass_kg = 0.6;         // palm + actuators, added to link 6 [kg]
-    double finger_mass_kg = 0.05;      // each finger body [kg]
-    double pad_mass_kg = 0.01;         // each pad body [kg]
+    // With a kinematic wrist, what the gripper's bodies and the palm's
+    // contacts exert on it (a held piece's weight, a push on a neighbour, an
+    // obstacle) is applied to link 6 one step later, less the finger and pad
+    // weights already lumped into link 6: the joint torques then feel the
+    // hand's contacts as a real arm's would (contact detection, issue 14).
+    bool hand_wrench_to_arm = true;
+    int palm_contact_feedback_capacity = 64;  // palm contacts whose force is read per step [count]
+    double palm_mass_kg = GRIPPER_PALM_MASS_KG;     // palm + actuators, added to link 6 [kg] (common/kin/ur5e_dyn.h)
+    double finger_mass_kg = GRIPPER_FINGER_MASS_KG; // each finger body [kg]
+    double pad_mass_kg = GRIPPER_PAD_MASS_KG;       // each pad body [kg]
     double pad_thickness_m = 0.004;    // pad layer at the finger's inner face, along TCP y [m]
     double finger_speed_m_s = 0.05;    // finger motor rate clamp [m/s]
     double finger_kp_1_s = 50.0;       // finger rate = kp * (target - pos) [1/s]
@@ -156,6 +165,10 @@ struct ArmState {
     std::array<double, UR5E_DOF> q_rad{};        // joint angles (unwrapped) [rad]
     std::array<double, UR5E_DOF> qd_rad_s{};     // joint rates [rad/s]
     std::array<double, UR5E_DOF> torque_n_m{};   // motor torque about each axis last step [N m]
+    // Its time integral since the start: a drive reports the mean torque
+    // over its sample period, not the last 1 ms step (the velocity motor
+    // accelerates in the first step of a tick and coasts in the next).
+    std::array<double, UR5E_DOF> torque_int_n_m_s{};  // [N m s]
 };
 
 // Gripper state read back after each step.
@@ -328,6 +341,15 @@ private:
     dGeomID table_geom_ = nullptr, table_plane_ = nullptr;
     Eigen::Vector3d link6_v_prev_ = Eigen::Vector3d::Zero(), link6_w_prev_ = Eigen::Vector3d::Zero();
     void update_wrist();
+    void read_hand_wrench();     // sim_hand.cpp: hand_f_, hand_t_ from this step's joint feedback
+    void apply_hand_wrench();    // ... added to link 6 before the next step
+    void palm_contact_feedback(dJointID j, dBodyID b1);  // contact j touches the wrist body: read its force
+    std::vector<dJointFeedback> palm_fb_;     // capacity palm_contact_feedback_capacity, reserved at create
+    std::vector<char> palm_fb_is_b1_;         // the wrist is body 1 of that contact
+    size_t num_palm_fb_ = 0;                  // used this step
+    std::array<Eigen::Vector3d, 4> hand_body_v_prev_{};  // fingers' and pads' velocities last step [m/s]
+    bool hand_v_prev_valid_ = false;
+    Eigen::Vector3d hand_f_ = Eigen::Vector3d::Zero(), hand_t_ = Eigen::Vector3d::Zero();  // on the wrist, about its origin [N], [N m]
     std::array<dBodyID, 2> finger_body_{};
     std::array<dBodyID, 2> pad_body_{};
     std::array<dJointID, 2> slider_{};

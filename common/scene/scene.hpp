@@ -13,6 +13,7 @@ extern "C" {
 #include "kin/gripper.h"
 #include "kin/ur_model.h"
 #include "soma/part.h"
+#include "soma/soma.h"
 }
 
 namespace scene {
@@ -50,7 +51,7 @@ struct Scene {
     int version = 1;
     std::string name;
     std::string path;                    // file it was read from
-    double cube = 0.030;                 // edge of one Soma cell [m]
+    double cube = SOMA_CUBE_EDGE_DEFAULT_M;  // edge of one Soma cell [m]
     std::string robot_model = "ur5e";   // robot.model: ur3e | ur5e | ur10e | ur16e
     const ur_model_t *arm = &UR_MODEL_UR5E;  // its table (common/kin/ur_model.h)
     Eigen::Isometry3d robot_base = Eigen::Isometry3d::Identity();  // base in world

@@ -20,3 +20,8 @@ const soma_piece_t *soma_piece(char name)
 }
 
 void soma_com_cells(const soma_piece_t *p, double com[3]) { part_com_cells(p, com); }
+
+double soma_piece_mass_kg(const soma_piece_t *p, double cube_m, double density_kg_m3)
+{
+    return (double)p->num_cells * cube_m * cube_m * cube_m * density_kg_m3;
+}

@@ -23,6 +23,14 @@ extern const soma_piece_t SOMA_PIECES[SOMA_NUM_PIECES];
  * part set (part_set_find), not this. */
 const soma_piece_t *soma_piece(char name);
 
+/* The pieces' material (wood) and the default cell edge: the sim's bodies and
+ * the executive's payload model both use them. */
+#define SOMA_DENSITY_KG_M3 700.0
+#define SOMA_CUBE_EDGE_DEFAULT_M 0.030
+
+/* Mass of piece p with cell edge cube_m of uniform density [kg]. */
+double soma_piece_mass_kg(const soma_piece_t *p, double cube_m, double density_kg_m3);
+
 /* Centre of mass in the piece frame, in units of the cube edge (uniform density). */
 void soma_com_cells(const soma_piece_t *p, double com[3]);
 

@@ -7,7 +7,8 @@ gripper nodes that bench section 2 times the executive against.
    OPERATIONAL -> HOLD, each SYNC answered with its counter, positions = the
    setpoints of that counter (stale ones ignored, nothing followed outside
    OPERATIONAL), the gripper's motion at its rate ending STALLED when closing
-   and REACHED when opening, VEL/EFF at 25 Hz with the velocity of the move,
+   and REACHED when opening, VEL at 25 Hz with the velocity of the move (no
+   EFF: an ideal servo has no efforts),
    exit 0 with its summary when the link closes.
 2. Bad input: a plan with a syntax error (PATH:LINE:COL), a bad --rate, no
    --can: exit 2 and a message that names it.
@@ -66,7 +67,7 @@ class Link:
             out.append((m.name, m.decode(data[:dlc], decode_choices=False)))
 
     def sync(self, n, timeout_s=0.5):
-        """SYNC n; the per-tick answer {name: signals} (POS A/B/C, GRIP_FB, and VEL/EFF when due)."""
+        """SYNC n; the per-tick answer {name: signals} (POS A/B/C, GRIP_FB, and VEL when due)."""
         if self.exec_hb_at is not None and time.monotonic() - self.exec_hb_at > 0.1:
             self.exec_heartbeat()   # 10 Hz, as the executive: the nodes hold when it is lost
         self.send("SYNC", counter=n)
@@ -74,7 +75,7 @@ class Link:
         while time.monotonic() < end and not all(k in got for k in (
                 "ARM_FB_POS_A", "ARM_FB_POS_B", "ARM_FB_POS_C", "GRIP_FB")):
             self.sort_in(self.recv_all(0.02), got)
-        self.sort_in(self.recv_all(0.005), got)   # VEL/EFF follow the per-tick frames in the same answer
+        self.sort_in(self.recv_all(0.005), got)   # VEL follows the per-tick frames in the same answer
         return got
 
     def sort_in(self, frames, got):
@@ -158,7 +159,7 @@ def protocol(peer, plan, db):
         check(max(abs(x - y) for x, y in zip(q, q1)) < 1.5e-6, "servo_peer: a setpoint with another counter is stale",
               "%s vs %s" % (q, q1))
         # Close to 0.05 m: STALLED on arrival, after (0.1 - 0.05) / step ticks of travel in all.
-        n, need, stalled_at, vel_seen = 2, int(round((GRIP_WIDTH_MAX_M - 0.05) / step)), None, []
+        n, need, stalled_at, vel_seen, eff_seen = 2, int(round((GRIP_WIDTH_MAX_M - 0.05) / step)), None, [], 0
         q_move = list(q1)
         while n < need + 20 and stalled_at is None:
             n += 1
@@ -168,6 +169,7 @@ def protocol(peer, plan, db):
             g = ans.get("GRIP_FB", {})
             if "ARM_FB_VEL_A" in ans:
                 vel_seen.append((n, ans["ARM_FB_VEL_A"]["J1_vel"]))
+            eff_seen += sum(1 for name in ans if name.startswith("ARM_FB_EFF"))
             if g.get("status_stalled") == 1:
                 stalled_at = n
         check(stalled_at == need and abs(ans["GRIP_FB"]["width"] - 0.05) < 1e-5 and ans["GRIP_FB"]["force"] > 0,
@@ -177,6 +179,8 @@ def protocol(peer, plan, db):
         check(len(vel_seen) >= 2 and all((k + 1) % every == 0 for k, _ in vel_seen) and
               all(abs(v - 0.5) < 2e-4 for _, v in vel_seen),
               "servo_peer: VEL frames every %d SYNCs at 25 Hz, with the move's 0.5 rad/s" % every, str(vel_seen))
+        check(eff_seen == 0 and len(vel_seen) >= 2, "servo_peer: no EFF frames (it has no efforts) while VEL come",
+              "%d EFF frames" % eff_seen)
         # Opening ends REACHED.
         for k in range(200):
             n += 1

@@ -3,7 +3,7 @@
 # supervision rules (heartbeats, feedback, start-up, EMCY), and zero
 # heap allocations in the loop (malloc interposed in that test program),
 # the corrections from PIECE_OBSERVATIONS (test_observe).
-EXEC_TEST_NAMES := test_traj test_stream_plan test_jctrl test_fsm test_core test_noheap test_lcm_io test_verify test_supervise test_observe
+EXEC_TEST_NAMES := test_traj test_stream_plan test_jctrl test_fsm test_core test_noheap test_lcm_io test_verify test_supervise test_observe test_contact
 EXEC_TEST_BINS  := $(patsubst %,$(BUILD)/tests/executive/%,$(EXEC_TEST_NAMES))
 
 $(call objs,$(patsubst %,tests/executive/%.c,$(EXEC_TEST_NAMES))): EXTRA_CPPFLAGS := -Iexecutive
@@ -21,6 +21,8 @@ TEST_DEPS += $(EXEC_TEST_BINS)
 # SCHED_FIFO RT_FIFO_PRIORITY, liblcm's receive thread below it (rt.h), all
 # SCHED_OTHER with --realtime-priority off (LCM in a private netns).
 TESTS     += tests/executive/test_rt_threads.py
+# Contact detection in native replays (a clean one, an obstacle, a pushed piece, perturbed starts).
+TESTS     += tests/executive/test_contact_replay.sh
 # The end-of-run check in native replays (PIECE_OBSERVATIONS from the real sim, a knocked piece).
 TESTS     += tests/executive/test_endcheck.sh
 # Observations in the loop in native replays: a moved piece corrected, the bound, the noise option.

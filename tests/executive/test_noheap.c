@@ -24,6 +24,7 @@
 #include "latency.h"
 #include "obs_decode.h"
 #include "recorder.h"
+#include "kin/ur5e_dyn.h"
 #include "supervise.h"
 #include "test_util.h"
 
@@ -125,7 +126,25 @@ static int send_feedback(int fd, const sim_arm_t *arm, uint16_t counter)
     if (ur5e_can_encode_grip_fb(&gf, &g) != UR5E_CAN_OK) return -1;
     for (unsigned i = 0; i < UR5E_CAN_JOINT_PAIRS; i++)
         if (write(fd, &fr[i], sizeof fr[i]) != (ssize_t)sizeof fr[i]) return -1;
-    return write(fd, &g, sizeof g) == (ssize_t)sizeof g ? 0 : -1;
+    if (write(fd, &g, sizeof g) != (ssize_t)sizeof g) return -1;
+    if (counter == 0 || counter % 20 != 0) return 0;
+    /* every 20 ticks (25 Hz at 500 Hz) the efforts: the model's gravity torques */
+    static ur5e_dyn_model_t model;
+    static int have_model;
+    if (!have_model) {
+        gripper_params_t gp;
+        gripper_params_default(&gp);
+        if (ur5e_dyn_model_ur5e(&model) != 0 || ur5e_dyn_add_gripper(&model, &gp) != 0) return -1;
+        have_model = 1;
+    }
+    const double g_base[3] = {0, 0, -UR5E_GRAVITY_M_S2};
+    double tau[UR5E_DOF];
+    struct can_frame e[UR5E_CAN_JOINT_TRIPLES];
+    ur5e_inverse_dynamics(&model, arm->q, NULL, NULL, g_base, tau);
+    if (ur5e_can_encode_arm_feedback_eff(tau, counter, e) != UR5E_CAN_OK) return -1;
+    for (unsigned i = 0; i < UR5E_CAN_JOINT_TRIPLES; i++)
+        if (write(fd, &e[i], sizeof e[i]) != (ssize_t)sizeof e[i]) return -1;
+    return 0;
 }
 
 /* Drain what the executive sent (setpoints + SYNC) and decode the setpoint. */
@@ -212,6 +231,8 @@ int main(void)
     supervise_t sup;
     supervise_init(&sup, 1, 2000, 5000, (int64_t)(dt * 1e9), can_io_now_ns());
     sup.started = 1;
+    static supervise_contact_t con;
+    CHECK(supervise_contact_init(&con, &UR_MODEL_UR5E, dt) == 0, "contact monitor init");
     latency_init(&g_lat);
     long ticks = 0, sup_faults = 0;
     exec_setpoint_t sp, echoed;
@@ -230,6 +251,8 @@ int main(void)
             if (obs_decode(g_obs_buf, obs_len, &obs) != 0) break;
             exec_core_observe(&g_core, &obs);
         }
+        /* its faults are not counted: the fake arm's efforts leave out inertia and payload */
+        (void)supervise_contact(&con, &fb, g_core.held_piece, supervise_contact_judged(&g_core), &f);
         g_core.counter = counter;
         const int kind = latency_tick_kind(&g_core);
         if (exec_core_tick(&g_core, &fb, EXEC_CMD_NONE, &sp) != 0) break;
@@ -259,6 +282,7 @@ int main(void)
     CHECK(g_core.obs.picks_corrected == 1 && g_core.obs.places_corrected == 1 && g_core.obs.inhand_missed == 0,
           "observations: picks corrected %ld, places %ld, in-hand missed %ld", g_core.obs.picks_corrected,
           g_core.obs.places_corrected, g_core.obs.inhand_missed);
+    CHECK(con.samples > 0, "the contact monitor judged no effort sample");
     CHECK(g_io.rx_rejected == 0 && g_io.tx_frames == 5 * ticks, "rx rejected %lld, tx %lld",
           (long long)g_io.rx_rejected, (long long)g_io.tx_frames);
     printf("# %ld ticks, %ld allocations, %ld frees, %lld frames sent, %lld received\n", ticks, g_allocs, g_frees,

@@ -84,7 +84,7 @@ def read(path, default=""):
     return open(path).read() if os.path.exists(path) else default
 
 # Fault codes (executive/exec_core.h, the LCM executive_status_t FAULT_*).
-TRACKING, FEEDBACK, HEARTBEAT, ESTOP, SIGNAL = 1, 2, 3, 5, 6
+TRACKING, FEEDBACK, HEARTBEAT, ESTOP, SIGNAL, CONTACT = 1, 2, 3, 5, 6, 13
 # Exit statuses (executive/README.md): 0 DONE, 1 fault, 2 bad plan, 3 e-stop.
 expect = {
     "baseline":   dict(rc=0),
@@ -95,13 +95,14 @@ expect = {
     # lockstep: a lost feedback frame leaves the SYNC unanswered -> FEEDBACK_TIMEOUT
     "drop30":     dict(rc=1, codes=(FEEDBACK,), gw=("dropped", 1)),
     "kill_sim":   dict(rc=1, codes=(FEEDBACK, HEARTBEAT), sim_dead=True),
-    "obstacle":   dict(rc=1, codes=(TRACKING,)),
+    # the blocked arm: the tracking bound or the contact detector's, whichever it reaches first
+    "obstacle":   dict(rc=1, codes=(TRACKING, CONTACT)),
     # the joint following bound of the limit layer (joint segments have no TCP tracking check)
-    "obstacle_joint": dict(rc=1, codes=(TRACKING,)),
+    "obstacle_joint": dict(rc=1, codes=(TRACKING, CONTACT)),
     "estop":      dict(rc=3, codes=(ESTOP,)),
     "term_exec":  dict(rc=1, codes=(SIGNAL,)),
 }
-names = {1: "TRACKING_ERROR", 2: "FEEDBACK_TIMEOUT", 3: "HEARTBEAT_LOSS", 5: "ESTOP_COMMAND", 6: "SIGNAL"}
+names = {1: "TRACKING_ERROR", 2: "FEEDBACK_TIMEOUT", 3: "HEARTBEAT_LOSS", 5: "ESTOP_COMMAND", 6: "SIGNAL", 13: "CONTACT"}
 
 for c in cases:
     d = os.path.join(out, c)

@@ -1,6 +1,6 @@
 # Sim tests without any bus: they build a World (and the CAN node logic) and
 # step it directly.
-SIM_TEST_NAMES   := test_sim_rest test_sim_servo test_sim_grasp test_sim_report test_sim_node test_sim_rt_jitter test_sim_blowup test_sim_perturb test_sim_grip_align
+SIM_TEST_NAMES   := test_sim_rest test_sim_dyn test_sim_servo test_sim_grasp test_sim_report test_sim_node test_sim_rt_jitter test_sim_blowup test_sim_perturb test_sim_grip_align
 SIM_TEST_BINS    := $(patsubst %,$(BUILD)/tests/sim/%,$(SIM_TEST_NAMES))
 SIM_TEST_HELPERS := tests/sim/sim_test_scene.cpp tests/sim/sim_test_drive.cpp
 SIM_TEST_OBJS    := $(call objs,$(patsubst %,tests/sim/%.cpp,$(SIM_TEST_NAMES)) $(SIM_TEST_HELPERS))
