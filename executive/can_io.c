@@ -103,12 +103,22 @@ static void handle_frame(can_io_t *io, const struct can_frame *f)
         for (int i = 0; i < 3; i++) io->qd_rad_s[3 * m.u.joint_vel.triple + i] = m.u.joint_vel.vel_rad_s[i];
         break;
     case UR5E_CAN_MSG_ARM_FB_EFF:
-        for (int i = 0; i < 3; i++) io->effort_nm[3 * m.u.joint_eff.triple + i] = m.u.joint_eff.effort_nm[i];
+        /* As for the position sets: a duplicated or late triple is dropped;
+         * mixed into a sample it reads as a torque residual (the faults
+         * test's dupreorder case tripped CONTACT). */
+        if ((io->effort_seq > 0 && !ur5e_can_counter_after(m.u.joint_eff.counter, io->effort_counter)) ||
+            (io->eff_part_mask != 0 && m.u.joint_eff.counter != io->eff_part_counter &&
+             !ur5e_can_counter_after(m.u.joint_eff.counter, io->eff_part_counter))) {
+            io->rx_stale++;
+            break;
+        }
         /* a sample is complete when both triples with one counter arrived */
         if (m.u.joint_eff.counter != io->eff_part_counter) io->eff_part_mask = 0;
         io->eff_part_counter = m.u.joint_eff.counter;
+        for (int i = 0; i < 3; i++) io->eff_part_nm[3 * m.u.joint_eff.triple + i] = m.u.joint_eff.effort_nm[i];
         io->eff_part_mask |= (uint8_t)(1u << m.u.joint_eff.triple);
         if (io->eff_part_mask == (1u << UR5E_CAN_JOINT_TRIPLES) - 1u) {
+            memcpy(io->effort_nm, io->eff_part_nm, sizeof io->effort_nm);
             io->effort_counter = m.u.joint_eff.counter;
             io->effort_seq++;
             io->eff_part_mask = 0;

@@ -34,7 +34,8 @@ typedef struct {
     uint16_t complete_counter;       /* counter of the newest complete set */
     exec_feedback_t latest;          /* newest complete set (valid, fresh flags set) */
     double qd_rad_s[UR5E_DOF];       /* newest velocity frames [rad/s] */
-    double effort_nm[UR5E_DOF];      /* newest effort frames [N m] */
+    double effort_nm[UR5E_DOF];      /* newest complete effort sample [N m] */
+    double eff_part_nm[UR5E_DOF];    /* the sample being assembled, triple by triple [N m] */
     uint16_t eff_part_counter;       /* counter of the effort triple(s) being assembled */
     uint8_t eff_part_mask;           /* triples of it received (bit per triple) */
     uint16_t effort_counter;         /* counter of the newest complete effort sample */

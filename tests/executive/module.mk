@@ -2,8 +2,9 @@
 # state machine, core ticks (limits, pause/resume, faults, recorder), the
 # supervision rules (heartbeats, feedback, start-up, EMCY), and zero
 # heap allocations in the loop (malloc interposed in that test program),
-# the corrections from PIECE_OBSERVATIONS (test_observe).
-EXEC_TEST_NAMES := test_traj test_stream_plan test_jctrl test_fsm test_core test_noheap test_lcm_io test_verify test_supervise test_observe test_contact
+# the corrections from PIECE_OBSERVATIONS (test_observe), the effort samples
+# assembled from their CAN triples (test_can_io).
+EXEC_TEST_NAMES := test_traj test_stream_plan test_jctrl test_fsm test_core test_noheap test_lcm_io test_verify test_supervise test_observe test_contact test_can_io
 EXEC_TEST_BINS  := $(patsubst %,$(BUILD)/tests/executive/%,$(EXEC_TEST_NAMES))
 
 $(call objs,$(patsubst %,tests/executive/%.c,$(EXEC_TEST_NAMES))): EXTRA_CPPFLAGS := -Iexecutive
