@@ -538,6 +538,7 @@ int main(int argc, char **argv)
                          {"sync_frames", c.sync_count},
                          {"ticks", c.ticks},
                          {"stale_setpoints", c.stale_setpoints},
+                         {"duplicate_syncs", c.duplicate_syncs},
                          {"missing_setpoints", c.missing_setpoints},
                          {"emcy_sent", c.emcy_sent},
                          {"realtime_skips", realtime_skips},

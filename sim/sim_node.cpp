@@ -213,6 +213,15 @@ void Node::apply_to_world()
 void Node::handle_sync(uint16_t n, double wall_now_s, FrameSink &out)
 {
     c_.sync_count++;
+    // A copy of the last SYNC (a gateway that duplicates) is not a new
+    // period: latched again it would hold the arm for a tick (no fresh
+    // setpoints), and in lockstep run an extra tick whose feedback the
+    // executive drops, its effort sample labelled with the counter of the
+    // first, a false CONTACT (executive/README.md "Contact detection").
+    if (last_sync_ >= 0 && n == (uint16_t)last_sync_) {
+        c_.duplicate_syncs++;
+        return;
+    }
     sync_unwrapped_ = last_sync_ < 0 ? (long long)n : sync_unwrapped_ + (int16_t)(uint16_t)(n - (uint16_t)last_sync_);
     last_sync_ = n;
     last_sync_wall_s_ = wall_now_s;

@@ -57,6 +57,7 @@ struct NodeCounters {
     long long rx_ignored = 0;       // valid protocol frames not addressed to the sim (e.g. other feedback)
     long long sync_count = 0;       // SYNC frames received
     long long stale_setpoints = 0;  // setpoint frames whose counter was not the SYNC's
+    long long duplicate_syncs = 0;  // SYNC copies (the counter of the last one) ignored
     long long missing_setpoints = 0;// SYNCs at which a setpoint frame was missing (OPERATIONAL)
     long long tx_frames = 0;        // frames sent
     long long tx_errors = 0;        // sends that failed
