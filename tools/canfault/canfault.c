@@ -159,6 +159,9 @@ static int send_to(gateway_t *g, const options_t *o, int d, const struct can_fra
             nanosleep(&ts, NULL);
             continue;
         }
+        /* an fd: link whose peer has ended: a frame to it is lost, as on a
+         * bus without that node (the other direction still drains) */
+        if (n < 0 && errno == EPIPE) return 0;
         if (n < 0)
             fprintf(stderr, "canfault: write frame 0x%03x to %s: %s\n", (unsigned)f->can_id, o->ifname[1 - d],
                     strerror(errno));
@@ -526,7 +529,7 @@ int main(int argc, char **argv)
     }
     fprintf(stderr, "canfault: %s <-> %s, seed %" PRIu64 "\n", o.ifname[0], o.ifname[1], o.seed);
 
-    int rc = 0;
+    int rc = 0, peer_closed = 0;
     while (!sig_stop_received) {
         struct pollfd pfd[NUM_DIRS] = {{.fd = g->fd[0], .events = POLLIN, .revents = 0},
                                        {.fd = g->fd[1], .events = POLLIN, .revents = 0}};
@@ -537,11 +540,18 @@ int main(int argc, char **argv)
             rc = 1;
             break;
         }
-        for (int d = 0; d < NUM_DIRS && rc == 0; d++) {
-            if (pfd[d].revents & (POLLERR | POLLHUP | POLLNVAL)) {
+        for (int d = 0; d < NUM_DIRS && rc == 0 && !peer_closed; d++) {
+            /* An fd: link whose peer closed (the executive ended) still holds
+             * its last frames (POLLIN | POLLHUP): forward them, then stop. */
+            const int hup = (pfd[d].revents & POLLHUP) != 0;
+            if (pfd[d].revents & (POLLERR | POLLNVAL)) {
                 fprintf(stderr, "canfault: socket on %s: poll revents 0x%x\n", o.ifname[d], (unsigned)pfd[d].revents);
                 rc = 1;
                 break;
+            }
+            if (hup) {
+                fprintf(stderr, "canfault: %s closed by its peer: stopping after its last frames\n", o.ifname[d]);
+                peer_closed = 1;
             }
             if (!(pfd[d].revents & POLLIN)) continue;
             /* Bounded drain per wake-up so that one side cannot starve the other. */
@@ -551,6 +561,7 @@ int main(int argc, char **argv)
                 can_link_rx_t r = can_link_recv(g->fd[d], o.ifname[d], &f, &g->st[d].rx_dropped_kernel, why, sizeof why);
                 if (r == CAN_LINK_RX_NONE) break;
                 if (r == CAN_LINK_RX_RESET) continue;   /* fd link: the queued frames follow */
+                if (r < 0 && hup) break;   /* the end of the closed link */
                 if (r < 0) {
                     fprintf(stderr, "canfault: %s %s\n", d == DIR_A2B ? "-a" : "-b", why);
                     rc = 1;
@@ -566,7 +577,7 @@ int main(int argc, char **argv)
                 }
             }
         }
-        if (rc != 0) break;
+        if (rc != 0 || peer_closed) break;
         if (run_timers(g, &o) != 0) {
             rc = 1;
             break;

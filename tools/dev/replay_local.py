@@ -138,6 +138,9 @@ def main():
                     help="run the sim under CMD, e.g. 'valgrind --tool=callgrind' (split like a shell)")
     ap.add_argument("--peer", default=None, metavar="PROG",
                     help="run PROG (e.g. build/bench/servo_peer) in the sim's place: PROG --can fd:N PLAN --rate HZ")
+    ap.add_argument("--canfault", default=None, metavar="ARGS",
+                    help="put build/bin/canfault between them (its fault options, split like a shell, e.g. "
+                         "'--dup 10 --reorder 10 --seed 13'; a = the executive's side); its counters in OUT/canfault.txt")
     ap.add_argument("--no-html", action="store_true", help="with --lcm-log: no OUT/replay.html")
     ap.add_argument("--no-verify", action="store_true",
                     help="timing runs whose plan is not the scene's: no end-of-run check (executive --verify off, "
@@ -195,7 +198,8 @@ def main():
 
     # SEQPACKET keeps frame boundaries and, unlike a bus, applies flow control.
     s_sim, s_exec = socket.socketpair(socket.AF_UNIX, socket.SOCK_SEQPACKET)
-    for s in (s_sim, s_exec):
+    gw_socks = socket.socketpair(socket.AF_UNIX, socket.SOCK_SEQPACKET) if a.canfault is not None else ()
+    for s in (s_sim, s_exec) + tuple(gw_socks):
         s.setsockopt(socket.SOL_SOCKET, socket.SO_SNDBUF, 1 << 20)
         s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
 
@@ -222,6 +226,17 @@ def main():
                 "--recorder", os.path.join(out, "flight-recorder.txt")]
     exec_cmd += ["--lcm", lcm_url] if publish else ["--no-lcm"]
     exec_cmd += (["--verify", "off"] if a.no_verify else []) + a.exec_arg
+    gw = None
+    if a.canfault is not None:   # executive <-> s_exec | canfault | gw_socks <-> sim
+        gw_exec, gw_sim = s_sim, gw_socks[0]
+        s_sim = gw_socks[1]
+        sim_cmd = ["fd:%d" % s_sim.fileno() if c == "fd:%d" % gw_exec.fileno() else c for c in sim_cmd]
+        gw_cmd = [os.path.join(bindir, "canfault"), "-a", "fd:%d" % gw_exec.fileno(), "-b", "fd:%d" % gw_sim.fileno(),
+                  "--stats", os.path.join(out, "canfault.txt")] + shlex.split(a.canfault)
+        gw = subprocess.Popen(gw_cmd, stdout=subprocess.DEVNULL, stderr=open(os.path.join(out, "canfault.log"), "w"),
+                              pass_fds=(gw_exec.fileno(), gw_sim.fileno()))
+        gw_exec.close()
+        gw_sim.close()
     t0 = time.monotonic()
     def pin(cpu, fifo=None):
         """What the child does before exec: CPU affinity and SCHED_FIFO (None: nothing)."""
@@ -254,6 +269,9 @@ def main():
     except subprocess.TimeoutExpired:
         sim.send_signal(2)
         sim_rc = sim.wait(timeout=10)
+    if gw:
+        gw.send_signal(signal.SIGINT)
+        gw.wait(timeout=10)
     if rec:
         rec.send_signal(2)
         rec.wait(timeout=10)
