@@ -11,6 +11,10 @@
 #             it (a neighbour the fingers push in the transfer): CONTACT;
 #   perturbed the pieces' starts 6 mm / 5 deg off (sim --perturb-starts):
 #             V is set down on a displaced L and pushes it: CONTACT;
+#   dupreorder the clean replay through build/bin/canfault duplicating and
+#             reordering 10 % of the frames each way (the faults test's
+#             dupreorder case, natively): DONE, no fault (a copied SYNC
+#             once ran an extra sim tick and tripped CONTACT);
 #   no efforts build/bench/servo_peer in the sim's place (an ideal servo,
 #             no EFF frames): DONE, no fault, and the executive says that
 #             contact detection is off.
@@ -73,6 +77,15 @@ for c in "box $out/box.yaml" "pushed $out/pushed.yaml" "perturbed scenes/formati
     echo "not ok - $name: the first fault is CONTACT: rc $rc; first fault: ${f:-none}"; fail=1
   fi
 done
+BUILD="$build" timeout 600 python3 tools/dev/replay_local.py scenes/formation1.yaml "$plan" --out "$out/dupreorder" \
+  --no-html --canfault "--dup 10 --reorder 10 --seed 13" >"$out/dupreorder.log" 2>&1; rc=$?
+dups=$(grep -o '"duplicate_syncs": [0-9]*' "$out/dupreorder/report.json" 2>/dev/null || true)
+if [ $rc -eq 0 ] && grep -q 'executive: DONE' "$out/dupreorder/executive.log" && [ -z "$(first_fault dupreorder)" ] &&
+   [ -n "$dups" ] && [ "${dups##* }" -gt 0 ]; then
+  echo "ok - dupreorder (canfault --dup 10 --reorder 10): DONE, no fault; sim $dups ($(grep -o 'one sample and sustained.*' "$out/dupreorder/executive.log"))"
+else
+  echo "not ok - dupreorder: DONE, no fault, copied SYNCs seen: rc $rc; ${dups:-no duplicate_syncs}; $(first_fault dupreorder) $(tail -n 1 "$out/dupreorder.log")"; fail=1
+fi
 BUILD="$build" timeout 600 python3 tools/dev/replay_local.py scenes/formation1.yaml "$plan" --out "$out/peer" --no-html \
   --no-verify --peer "$build/bench/servo_peer" >"$out/peer.log" 2>&1; rc=$?
 said=$(grep -m1 'contact detection OFF: the arm node sent no joint efforts' "$out/peer/executive.log" || true)

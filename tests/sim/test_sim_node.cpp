@@ -159,6 +159,24 @@ static void lockstep_case()
     CHECK(node.counters().stale_setpoints == 1, "stale setpoints %lld, expected 1", node.counters().stale_setpoints);
     CHECK(node.q_cmd()[0] == q0_before, "a stale setpoint moved joint 1 (%.6f -> %.6f)", q0_before, node.q_cmd()[0]);
 
+    // A copy of the last SYNC (a duplicating gateway) is no tick: no physics,
+    // no feedback, the commanded rate kept; counted.
+    {
+        const long steps_dup = w.stats().steps;
+        double qd_before[UR5E_DOF];
+        for (int i = 0; i < UR5E_DOF; i++) qd_before[i] = node.qd_cmd()[i];
+        out.clear();
+        node.on_frame(sync_frame((uint16_t)(n - 1)), wall, out);
+        int fb = 0;
+        for (const auto &m : out.decoded()) fb += m.kind == UR5E_CAN_MSG_ARM_FB_POS;
+        CHECK(w.stats().steps == steps_dup, "a copied SYNC ran %ld physics steps", w.stats().steps - steps_dup);
+        CHECK(fb == 0, "a copied SYNC was answered with %d position frames", fb);
+        CHECK(node.counters().duplicate_syncs == 1, "duplicate SYNCs %lld, expected 1", node.counters().duplicate_syncs);
+        int changed = 0;
+        for (int i = 0; i < UR5E_DOF; i++) changed += node.qd_cmd()[i] != qd_before[i];
+        CHECK(changed == 0, "a copied SYNC changed %d joints' commanded rate", changed);
+    }
+
     // Bad frames: counted, nothing else.
     const long steps_before = w.stats().steps;
     struct can_frame bad = sync_frame(n);

@@ -53,6 +53,10 @@ build/bench/servo_peer, the arm and gripper nodes as ideal servos, so that
 bench section 2 can time the executive's loop without the sim's physics on
 the machine. No report.json then; --sim-arg goes to PROG.
 
+--canfault ARGS puts build/bin/canfault between the two (a second
+socketpair; its fault options, e.g. '--dup 10 --reorder 10 --seed 13', the
+executive's side is -a): a bus fault of the faults test without the VM.
+
 Writes OUT/report.json, OUT/sim.log, OUT/executive.log, OUT/status. Exit
 status: the executive's if nonzero, else the sim's, else 4 when the sim's
 report has a piece more than 2 mm / 2 deg off its goal or a blow-up (the
