@@ -30,62 +30,7 @@
 #include "sig/sig_stop.h"
 #include "supervise.h"
 
-#define RUN_NOTES_MAX 128         /* lines the loop keeps for after it [count] */
-#define RUN_NOTES_FOR_COMMANDS 112 /* of them, at most this many operator commands [count] */
-
-/* A line for after the loop. A fault's line gets the flight recorder's file
- * appended once it is written. */
-typedef struct {
-    FILE *stream;        /* stdout or stderr */
-    int fault;           /* 1: "executive: STATE: text[; flight recorder: PATH]" */
-    fsm_state_t state;   /* the state a fault left the core in */
-    char text[320];      /* the line, or the fault's reason */
-} run_note_t;
-
-typedef struct {
-    double lat_min_us, lat_max_us, lat_sum_us;   /* wake-up latency (real time) or feedback wait (lockstep) [us] */
-    int64_t lat_n;                               /* samples [count] */
-    int64_t missed_deadlines;                    /* ticks whose work ended after the next deadline [count] */
-} timing_stats_t;
-
-typedef struct {
-    const run_options_t *opt;
-    wpf_plan_t plan;
-    traj_plan_t traj;
-    exec_core_t core;
-    can_io_t can;
-    lcm_io_t lcm;
-    recorder_t recorder;
-    int recorder_frozen;             /* a fault froze it: written after the loop */
-    latency_t lat;                   /* --latency-out histograms */
-    latency_out_t lat_out;
-    supervise_t sup;
-    supervise_contact_t contact;     /* contact detection (supervise.h) */
-    timing_stats_t ts;
-    int rt_active;                   /* SCHED_FIFO taken (rt.h) */
-    int cpu_latency_fd;              /* the PM QoS request while the loop runs (rt.h), -1 when not held */
-    double dt;                       /* loop period [s] */
-    int64_t period_ns;               /* loop period [ns] */
-    int status_every;                /* EXEC_STATUS every this many ticks [ticks] */
-    int64_t deadline_ns;             /* real time: the planned wake-up of this tick [ns] */
-    int64_t last_hb_ns;              /* our last heartbeat [ns] */
-    uint8_t last_hb_state;           /* node state of the last heartbeat sent (0xFF: none yet) */
-    uint8_t hb_seq;                  /* heartbeat sequence number */
-    uint16_t counter;                /* SYNC counter of this tick */
-    int sent_sync;                   /* a SYNC went out (lockstep: there is feedback to wait for) */
-    int terminal_ticks;              /* ticks in DONE / FAULT / ESTOP after start-up [count] */
-    int io_failed;                   /* a CAN/LCM call failed (reported) */
-    fsm_state_t last_state;          /* state of the last EXEC_STATUS */
-    exec_feedback_t fb;
-    exec_setpoint_t sp;
-    ur5e_msgs_executive_status_t status;
-    ur5e_msgs_joint_state_t jstate;
-    char plan_name[64], fault_text[320];
-    int64_t done_us;                 /* wall time of DONE [us since the epoch] */
-    int64_t obs_seen;                /* lcm.live_count given to the core [count] */
-    run_note_t notes[RUN_NOTES_MAX];
-    int num_notes, notes_dropped;    /* kept / not kept (the list was full) [count] */
-} run_ctx_t;
+#include "run_internal.h"
 
 static run_ctx_t g_run;   /* large: static storage, taken before the loop, never freed */
 
@@ -135,7 +80,7 @@ static uint8_t node_state_of(fsm_state_t s)
     }
 }
 
-static void fill_status(run_ctx_t *rc)
+void run_fill_status(run_ctx_t *rc)
 {
     const exec_core_t *c = &rc->core;
     const timing_stats_t *ts = &rc->ts;
@@ -366,7 +311,7 @@ static void heartbeat_and_telemetry(run_ctx_t *c, int64_t now_ns, int have_sp, i
     }
     const int64_t telemetry_start_ns = can_io_now_ns();
     if (c->core.fsm.state != c->last_state || c->core.tick % c->status_every == 0) {
-        fill_status(c);
+        run_fill_status(c);
         (void)lcm_io_publish_status(&c->lcm, &c->status);   /* counted in publish_errors */
         c->last_state = c->core.fsm.state;
     }
@@ -436,85 +381,6 @@ static void run_loop(run_ctx_t *c)
         heartbeat_and_telemetry(c, now_ns, have_sp, t_start_ns);
         if (loop_done(c)) break;
     }
-}
-
-/* After the loop: the flight recorder written (if a fault froze it), the
- * loop's notes printed in order, the final EXEC_STATUS and summary line. */
-static void report(run_ctx_t *c)
-{
-    const run_options_t *opt = c->opt;
-    const char *rec_suffix = "";
-    if (c->recorder_frozen) {
-        if (recorder_dump(&c->recorder, opt->recorder_path, c->core.fault_text) == 0) rec_suffix = "; flight recorder: ";
-        snprintf(c->fault_text, sizeof c->fault_text, "%s%s%s", c->core.fault_text, rec_suffix,
-                 rec_suffix[0] ? opt->recorder_path : "");
-    }
-    for (int i = 0; i < c->num_notes; i++) {
-        const run_note_t *n = &c->notes[i];
-        if (n->fault)
-            fprintf(n->stream, "executive: %s: %s%s%s\n", fsm_state_name(n->state), n->text, rec_suffix,
-                    rec_suffix[0] ? opt->recorder_path : "");
-        else
-            fprintf(n->stream, "%s\n", n->text);
-        fflush(n->stream);
-    }
-    if (c->notes_dropped)
-        printf("executive: %d more lines from the loop not kept (at most %d)\n", c->notes_dropped, RUN_NOTES_MAX);
-    fill_status(c);
-    (void)lcm_io_publish_status(&c->lcm, &c->status);
-    const exec_core_t *k = &c->core;
-    printf("executive: final state %s; ticks %ld; line tracking max %.6f m / %.6f rad; joint following max %.6f rad "
-           "(joint %d); wake latency min/mean/max "
-           "%.1f/%.1f/%.1f us; missed deadlines %lld; feedback missing ticks %lld (longest run %lld); CAN rx %lld (rejected %lld, "
-           "stale %lld, overflow %lld) tx %lld; LCM publish errors %lld\n",
-           fsm_state_name(k->fsm.state), k->tick, k->tracking_pos_max_m, k->tracking_rot_max_rad, k->following_max_rad,
-           k->following_max_joint + 1, c->status.wake_latency_min_us, c->status.wake_latency_mean_us,
-           c->status.wake_latency_max_us, (long long)c->ts.missed_deadlines, (long long)c->sup.feedback_missing_ticks,
-           (long long)c->sup.feedback_missing_run_max, (long long)c->can.rx_frames, (long long)c->can.rx_rejected,
-           (long long)c->can.rx_stale, (long long)c->can.rx_overflow, (long long)c->can.tx_frames,
-           (long long)c->lcm.publish_errors);
-    const obs_state_t *o = &k->obs;
-    if (o->enabled)
-        printf("executive: observations %ld taken; picks corrected %ld, places corrected %ld, uncorrected %ld, "
-               "in-hand estimates missed %ld; largest correction %.3f mm / %.3f deg (bound %.3f mm / %.3f deg)\n",
-               o->received, o->picks_corrected, o->places_corrected, o->uncorrected, o->inhand_missed,
-               o->max_off_m * 1e3, o->max_yaw_rad * 180.0 / M_PI, o->tol_m * 1e3, o->tol_rad * 180.0 / M_PI);
-    else
-        printf("executive: observations not used: the plan has no tolerance line (as planned)\n");
-    const supervise_contact_t *m = &c->contact;
-    printf("executive: contact detection %s; residual max J1..J6 %.3f %.3f %.3f %.3f %.3f %.3f N m (%.2f of the "
-           "bound) over %ld effort samples; TCP sideways / vertical / moment, one sample and sustained:",
-           m->detection == SUP_CONTACT_DETECTION_ON ? "on" : "OFF (no efforts)", m->residual_max_n_m[0],
-           m->residual_max_n_m[1], m->residual_max_n_m[2], m->residual_max_n_m[3], m->residual_max_n_m[4],
-           m->residual_max_n_m[5], m->ratio_max, m->samples);
-    static const char *const level_name[3] = {"zone", "near", "free"};
-    for (int l = 0; l < 3; l++)
-        printf(" %s %.2f %.2f %.3f / %.2f %.2f %.3f%s", level_name[l], m->peak[l][0], m->peak[l][1], m->peak[l][2],
-               m->sustained[l][0], m->sustained[l][1], m->sustained[l][2], l < 2 ? "," : " [N, N, N m]\n");
-    fflush(stdout);
-}
-
-/* After a DONE: the structure against the camera's (or the sim's) view of
- * it. Returns the run's exit status (EXEC_EXIT_DONE or _NOT_AS_PLANNED). */
-static int end_of_run_check(run_ctx_t *c)
-{
-    if (c->core.fsm.state != FSM_DONE || c->opt->verify == RUN_VERIFY_OFF) return EXEC_EXIT_DONE;
-    if (c->opt->no_lcm) {
-        if (c->opt->verify == RUN_VERIFY_AUTO) return EXEC_EXIT_DONE;
-        printf("executive: --verify require needs LCM (not --no-lcm): assembly not verified\n");
-        return EXEC_EXIT_NOT_AS_PLANNED;
-    }
-    char text[sizeof c->fault_text];   /* the EXEC_STATUS fault text's size: the line fits both */
-    const endcheck_result_t r = endcheck_run(&c->lcm, &c->plan, c->done_us, text, sizeof text);
-    const int fail = r == ENDCHECK_FAILED || (r == ENDCHECK_UNOBSERVED && c->opt->verify == RUN_VERIFY_REQUIRE);
-    fprintf(fail ? stderr : stdout, "executive: %s%s\n", fail ? "FAILED: " : "", text);
-    fflush(fail ? stderr : stdout);
-    if (fail) {   /* the final EXEC_STATUS says it too: DONE, with the reason as its fault text */
-        snprintf(c->fault_text, sizeof c->fault_text, "%s", text);
-        fill_status(c);
-        (void)lcm_io_publish_status(&c->lcm, &c->status);
-    }
-    return fail ? EXEC_EXIT_NOT_AS_PLANNED : EXEC_EXIT_DONE;
 }
 
 /* Plan parse + validation (what --check runs). Returns EXEC_EXIT_DONE or
@@ -647,8 +513,8 @@ int run_executive(const run_options_t *opt)
     fflush(stdout);
     loop_state_init(c);
     run_loop(c);
-    report(c);
-    const int verdict = end_of_run_check(c);
+    run_report(c);
+    const int verdict = run_end_check(c);
     ran = 1;
 out:
     lcm_io_close(&c->lcm);
