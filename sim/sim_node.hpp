@@ -57,6 +57,7 @@ struct NodeCounters {
     long long rx_ignored = 0;       // valid protocol frames not addressed to the sim (e.g. other feedback)
     long long sync_count = 0;       // SYNC frames received
     long long stale_setpoints = 0;  // setpoint frames whose counter was not the SYNC's
+    long long duplicate_syncs = 0;  // SYNC copies (the counter of the last one) ignored
     long long missing_setpoints = 0;// SYNCs at which a setpoint frame was missing (OPERATIONAL)
     long long tx_frames = 0;        // frames sent
     long long tx_errors = 0;        // sends that failed
@@ -224,6 +225,9 @@ private:
     // Gripper status.
     uint8_t grip_status_ = 0;
     GripStatus grip_status_calc_;
+    // EFF frames carry the mean torque since the previous one.
+    double eff_t_prev_s_ = 0;                       // sim time of the last EFF sample [s]
+    std::array<double, UR5E_DOF> eff_int_prev_{};   // torque integral then [N m s]
 
     uint32_t last_overrun_total_ = 0;
     long last_contacts_reported_ = 0;
