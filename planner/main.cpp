@@ -9,6 +9,7 @@
 // (exit 0 or 3), via a temporary file and rename. --dump-task FILE: the task
 // layer's result as JSON (task/task_json.hpp) once the task is built, the
 // same way; without -o the planner stops there.
+#include "motion/arm_check.hpp"
 #include "motion/assembly_planner.hpp"
 #include "motion/baseline.hpp"
 #include "motion/plan_output.hpp"
@@ -431,7 +432,9 @@ int make_task(const scene::Scene &sc, const plan::TaskOptions &topt, plan::Assem
         std::fprintf(stderr, "impossible: %s\n", e.what());
         std::fprintf(stderr, "planner: the proof covers every assembly order that keeps each piece supported, every "
                              "grasp of the task layer's grasp set with pad rotations 0 and +-90 deg, and re-grasps "
-                             "through any stable pose on a bare table (planner/README.md)\n");
+                             "through any stable pose on a bare table; at the start and the goal, every grasp the arm "
+                             "reaches by analytic IK (every branch) with the planner's fixed lines (pre-grasp, lift, "
+                             "pre-target, insertion, retreat) (planner/README.md)\n");
         return kExitImpossible;
     } catch (const plan::TaskError &e) {
         std::fprintf(stderr, "planner: no plan: %s\n", e.what());
@@ -476,6 +479,16 @@ int main(int argc, char **argv) {
     topt.clearance_m = std::max(topt.clearance_m, tol_clear_m);
     // The open hand leaves each side that clearance and 2 mm more.
     topt.open_margin_m = std::max(topt.open_margin_m, 2.0 * (tol_clear_m + 0.002));
+    plan::MotionParams mp;
+    mp.d_safe = gripper_d_safe(&sc.gripper);
+    mp.pregrasp_distance = topt.pregrasp_distance_m;
+    mp.d_preasm = topt.preasm_distance_m;
+    mp.verbose = o.verbose;
+    mp.lift_m = topt.lift_m;
+    mp.retreat_m = topt.retreat_m;
+    // The task layer's search asks the motion layer's own prefilter (one predicate).
+    plan::MotionArmCheck arm_check(sc, mp, tol_clear_m);
+    topt.arm = &arm_check;
     plan::AssemblyTask task;
     if (const int rc = make_task(sc, topt, task); rc >= 0) return rc;
     const double t_task = elapsed();
@@ -487,13 +500,6 @@ int main(int argc, char **argv) {
     plan::Arm arm(sc.robot_base, sc.gripper, sc.arm);
     plan::StageWorld world(sc, task);
     world.set_open_hand_clearance(tol_clear_m);
-    plan::MotionParams mp;
-    mp.d_safe = gripper_d_safe(&sc.gripper);
-    mp.pregrasp_distance = topt.pregrasp_distance_m;
-    mp.d_preasm = topt.preasm_distance_m;
-    mp.verbose = o.verbose;
-    mp.lift_m = topt.lift_m;
-    mp.retreat_m = topt.retreat_m;
     plan::MotionStats stats;
     plan::MotionKit kit(task, arm, world, sc.gripper, mp, stats);
 

@@ -232,42 +232,50 @@ int MotionKit::pick_direction(const std::vector<Eigen::Vector3d> &w, ompl::RNG &
     return rng.uniformInt(0, (int)w.size() - 1);
 }
 
-const std::vector<char> &MotionKit::usable(int s) {
-    if (!usable_[s].empty() || stages_[s]->feasible.empty()) return usable_[s];
+bool MotionKit::pick_side_ok(int s, int fg) {
     const uint64_t c0 = stats_.node_checks + stats_.edge_checks;
-    const Stage &st = *stages_[s];
-    usable_[s].assign(st.feasible.size(), 0);
+    const StageGrasp &g = stages_[s]->feasible[fg];
     Q ref;
     for (int j = 0; j < UR5E_DOF; ++j) ref[j] = 0.0;
-    std::vector<Q> sols, tmp, lift, ins, low, ret;
-    Eigen::Isometry3d T_lift, T_ret;
-    for (int fg = 0; fg < (int)st.feasible.size(); ++fg) {
-        const StageGrasp &g = st.feasible[fg];
-        // Pick side: a configuration at the grasp with a clear line back to
-        // the pre-grasp and a clear lift.
-        bool pick_ok = false;
-        arm_.ik_all(g.T_world_tcp_pick, ref, sols);
-        for (const Q &q : sols) {
-            if (!node_full(q, reach(s, fg))) continue;
-            if (!line(q, pregrasp_pose(s, fg), reach(s, fg), tmp)) continue;
-            if (!plan_lift(s, fg, q, lift, T_lift, nullptr)) continue;
-            pick_ok = true;
-            break;
-        }
-        if (!pick_ok) continue;
-        // Place side: some direction with a pre-target, an insertion line and a retreat.
-        bool place_ok = false;
-        for (const Eigen::Vector3d &a : directions(s, fg)) {
-            Q q_pre;
-            if (plan_insertion(s, fg, a, ref, q_pre, ins, low) &&
-                plan_retreat(s, fg, a, low.empty() ? ins.back() : low.back(), ret, T_ret, nullptr)) {
-                place_ok = true;
-                break;
-            }
-        }
-        usable_[s][fg] = place_ok;
+    std::vector<Q> sols, tmp, lift;
+    Eigen::Isometry3d T_lift;
+    bool ok = false;
+    arm_.ik_all(g.T_world_tcp_pick, ref, sols);
+    for (const Q &q : sols) {
+        if (!node_full(q, reach(s, fg))) continue;
+        if (!line(q, pregrasp_pose(s, fg), reach(s, fg), tmp)) continue;
+        if (!plan_lift(s, fg, q, lift, T_lift, nullptr)) continue;
+        ok = true;
+        break;
     }
     stats_.prefilter_checks += stats_.node_checks + stats_.edge_checks - c0;
+    return ok;
+}
+
+bool MotionKit::place_side_ok(int s, int fg) {
+    const uint64_t c0 = stats_.node_checks + stats_.edge_checks;
+    Q ref;
+    for (int j = 0; j < UR5E_DOF; ++j) ref[j] = 0.0;
+    std::vector<Q> ins, low, ret;
+    Eigen::Isometry3d T_ret;
+    bool ok = false;
+    for (const Eigen::Vector3d &a : directions(s, fg)) {
+        Q q_pre;
+        if (plan_insertion(s, fg, a, ref, q_pre, ins, low) &&
+            plan_retreat(s, fg, a, low.empty() ? ins.back() : low.back(), ret, T_ret, nullptr)) {
+            ok = true;
+            break;
+        }
+    }
+    stats_.prefilter_checks += stats_.node_checks + stats_.edge_checks - c0;
+    return ok;
+}
+
+const std::vector<char> &MotionKit::usable(int s) {
+    if (!usable_[s].empty() || stages_[s]->feasible.empty()) return usable_[s];
+    const Stage &st = *stages_[s];
+    usable_[s].assign(st.feasible.size(), 0);
+    for (int fg = 0; fg < (int)st.feasible.size(); ++fg) usable_[s][fg] = pick_side_ok(s, fg) && place_side_ok(s, fg);
     return usable_[s];
 }
 
@@ -355,16 +363,27 @@ bool MotionKit::plan_retreat(int s, int fg, const Eigen::Vector3d &a, const Q &q
         return false;
     }
     const Eigen::Isometry3d Tt = arm_.tcp_world(q_placed);
-    T_retreat = Tt * Eigen::Translation3d(0, 0, -p_.retreat_m);
-    if (!line(q_placed, T_retreat, m, retreat, why)) {
-        T_retreat = Eigen::Translation3d(-a * p_.d_preasm) * Tt;
-        if (!line(q_placed, T_retreat, m, retreat, why)) return false;
+    // The next stage opens the hand where the retreat ends (its first step),
+    // to at most width_max: the end must leave room for that (cs_161_0: the
+    // fingers opening there would have pushed a neighbour).
+    Moment m_open = leave(s, fg, 0.0);
+    m_open.width_m = gripper_.width_max_m;
+    const Eigen::Isometry3d targets[2] = {Tt * Eigen::Translation3d(0, 0, -p_.retreat_m),
+                                          Eigen::Translation3d(-a * p_.d_preasm) * Tt};
+    for (const Eigen::Isometry3d &T : targets) {
+        T_retreat = T;
+        if (!line(q_placed, T_retreat, m, retreat, why)) continue;
+        if (r != 0.0 && !rotation_ok(retreat.back(), leave(s, fg, 0.0), r, 0.0)) {
+            if (why) *why = "pad rotation back to 0 collides";
+            continue;
+        }
+        if (!node_full(retreat.back(), m_open)) {
+            if (why) *why = "opening the hand fully after the retreat collides";
+            continue;
+        }
+        return true;
     }
-    if (r != 0.0 && !rotation_ok(retreat.back(), leave(s, fg, 0.0), r, 0.0)) {
-        if (why) *why = "pad rotation back to 0 collides";
-        return false;
-    }
-    return true;
+    return false;
 }
 
 static double path_length(const std::vector<Q> &path) {

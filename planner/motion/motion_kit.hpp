@@ -133,7 +133,15 @@ public:
     // search): the grasp has a configuration at its pick with a free line
     // to the pre-grasp and a free lift, and for at least one place direction
     // a pre-target with a free insertion and a free retreat. Once per stage.
+    // The task layer asks the same two halves (arm_check.hpp).
     const std::vector<char> &usable(int s);
+    // Pick half: some analytic IK branch at the grasp (every one of ik_all),
+    // free, with a free line to the pre-grasp and a free lift (and the pads'
+    // turn in the air).
+    bool pick_side_ok(int s, int fg);
+    // Place half: for some usable direction a free pre-target branch with a
+    // free insertion (and lowering) line, release and retreat.
+    bool place_side_ok(int s, int fg);
     // Goal configurations for sampling bias / the baseline: IK of the
     // standoff pose of every usable grasp, collision-free at the reach moment.
     const std::vector<std::pair<int, Q>> &pregrasp_goals(int s, const Q &ref);

@@ -151,9 +151,10 @@ ShapeSet Builder::pieces_without(int i, uint32_t placed, const Eigen::Isometry3d
     return e;
 }
 
-// FG of one stage. first_only: stop at the first feasible grasp.
+// FG of one stage. first_only: stop at the first feasible grasp. all_rot:
+// the pad-rotated grasps even when plain ones exist.
 Stage Builder::make_stage(int i, const Eigen::Isometry3d &A, const Eigen::Isometry3d &B, bool to_inter,
-                 const ShapeSet &env, int k_from, bool first_only)
+                 const ShapeSet &env, int k_from, bool first_only, bool all_rot)
 {
     const char c = sc_.pieces[i].piece;
     PieceData &d = data(c);
@@ -176,7 +177,7 @@ Stage Builder::make_stage(int i, const Eigen::Isometry3d &A, const Eigen::Isomet
             if (first_only) return st;
         }
     }
-    if (!st.feasible.empty()) return st;
+    if (!st.feasible.empty() && !all_rot) return st;
     // In-hand re-orientation by the pads (10c) only where a plain grasp
     // cannot do the stage: it saves a re-grasp through the table.
     for (int k : pickable)
@@ -191,6 +192,23 @@ Stage Builder::make_stage(int i, const Eigen::Isometry3d &A, const Eigen::Isomet
             if (first_only) return st;
         }
     return st;
+}
+
+// make_stage, scored by stage_score; when the arm can use none of its
+// grasps, the stage with the pad-rotated grasps too (a plain grasp the hand
+// fits but the arm cannot place may work turned: cs_156_3).
+Stage Builder::arm_stage(int i, const Eigen::Isometry3d &A, const Eigen::Isometry3d &B, bool to_inter,
+                         const ShapeSet &env, int k_from, uint32_t placed, double &score)
+{
+    Stage st = make_stage(i, A, B, to_inter, env, k_from);
+    score = stage_score(i, st, A, B, placed, true);
+    if (score >= 0.0 || !opt_.arm || !opt_.check_reachability || !opt_.allow_pad_rotation) return st;
+    Stage all = make_stage(i, A, B, to_inter, env, k_from, false, true);
+    if (all.feasible.size() == st.feasible.size()) return st;
+    const double s_all = stage_score(i, all, A, B, placed, true);
+    if (s_all < 0.0) return st;
+    score = s_all;
+    return all;
 }
 
 StageGrasp Builder::stage_grasp(const Grasp &g, double r, const Eigen::Isometry3d &A, const Eigen::Isometry3d &B, uint32_t m) const
@@ -211,8 +229,9 @@ PieceTask Builder::plan_piece(int i, uint32_t placed)
     PieceTask pt;
     pt.piece = ps.piece;
     pt.grasps = data(ps.piece).G;
-    Stage direct = make_stage(i, ps.start, ps.goal, false, env, 0);
-    if (stage_usable(i, direct, ps.start, placed)) {
+    double score;
+    Stage direct = arm_stage(i, ps.start, ps.goal, false, env, 0, placed, score);
+    if (score >= 0.0) {
         pt.poses = {ps.start, ps.goal};
         pt.stages = {direct};
         return pt;

@@ -88,6 +88,28 @@ constexpr double kHandClearanceBase_m = 0.0005;
 // still not touched: kHandClearanceBase_m + tol_m + tol_rad * lever [m].
 double tolerance_clearance_m(const scene::Scene &sc, double tol_m, double tol_rad);
 
+// The arm's half of one stage grasp, asked by the task layer's grasp, order
+// and re-grasp search and by the certificate; the motion layer implements it
+// with its own prefilter (motion/arm_check.hpp over MotionKit::pick_side_ok /
+// place_side_ok), so the search and the motion layer use one predicate.
+// Environment: the pieces in `placed` at their goals, the others at their
+// starts, piece i resting at the pose in question.
+class ArmCheck {
+public:
+    virtual ~ArmCheck() = default;
+    // sg: the stage grasp (Builder::stage_grasp) of grasp g: pad rotation,
+    // the TCP at the pick and at the place, the usable directions' mask.
+    // Piece i resting at A: some analytic IK branch at sg's pick, free, with
+    // a free line to the pre-grasp and a free lift, the pads then turning the
+    // piece in the air. Pad rotation 0 is implied by every other.
+    virtual bool can_pick(int i, uint32_t placed, const Grasp &g, const StageGrasp &sg, const Eigen::Isometry3d &A) = 0;
+    // Piece i placed at B (sg's place): for some direction of dirs in sg's
+    // mask a free pre-target IK branch, insertion (and lowering) line,
+    // release and retreat.
+    virtual bool can_place(int i, uint32_t placed, const Grasp &g, const StageGrasp &sg, const Eigen::Isometry3d &B,
+                           const std::vector<Eigen::Vector3d> &dirs, double place_lift_m) = 0;
+};
+
 struct TaskOptions {
     double pregrasp_distance_m = 0.06;         // pre-grasp offset along -TCP z
     double clearance_m = 0.002;                // hand clearance when testing feasibility (raised to the tolerance's)
@@ -105,6 +127,10 @@ struct TaskOptions {
     // they block. false: palm and fingers only, as in the paper.
     bool wrist_in_hand_checks = true;
     bool check_reachability = true;            // intermediate poses and direct-grasp use need an IK solution free of collisions
+    // The reachability predicate (not owned). The planner installs the
+    // motion layer's; without one (the task layer alone, its unit tests)
+    // the coarser check of task_reach.cpp stands in.
+    ArmCheck *arm = nullptr;
     // Margins of the reachability checks (collision.hpp convention), the
     // motion layer's values: clearance for arm and hand, contact for the held piece.
     double reach_arm_margin_m = -0.001;

@@ -10,6 +10,7 @@
 #include "task_detail.hpp"
 
 #include <array>
+#include <functional>
 #include <map>
 #include <string>
 #include <utility>
@@ -59,7 +60,9 @@ private:
     ShapeSet env_without(int i, uint32_t placed) const;
     ShapeSet pieces_without(int i, uint32_t placed, const Eigen::Isometry3d *own) const;
     Stage make_stage(int i, const Eigen::Isometry3d &A, const Eigen::Isometry3d &B, bool to_inter,
-                     const ShapeSet &env, int k_from, bool first_only = false);
+                     const ShapeSet &env, int k_from, bool first_only = false, bool all_rot = false);
+    Stage arm_stage(int i, const Eigen::Isometry3d &A, const Eigen::Isometry3d &B, bool to_inter, const ShapeSet &env,
+                    int k_from, uint32_t placed, double &score);
     StageGrasp stage_grasp(const Grasp &g, double r, const Eigen::Isometry3d &A, const Eigen::Isometry3d &B, uint32_t m) const;
     PieceTask plan_piece(int i, uint32_t placed);
 
@@ -72,8 +75,12 @@ private:
     bool pick_reachable(const Grasp &g, const Eigen::Isometry3d &T_tcp, const ShapeSet &pieces_with_own) const;
     bool place_reachable(char c, const Grasp &g, const StageGrasp &sg, const Stage &st, const ShapeSet &pieces) const;
     double tcp_score(const Eigen::Isometry3d &T) const;
-    double stage_score(int i, const Stage &st, const Eigen::Isometry3d &A, uint32_t placed, bool by_place);
-    bool stage_usable(int i, const Stage &st, const Eigen::Isometry3d &A, uint32_t placed);
+    bool arm_pick(int i, uint32_t placed, const Grasp &g, const StageGrasp &sg, const Eigen::Isometry3d &A,
+                  const ShapeSet &atA);
+    bool arm_place(int i, uint32_t placed, const Grasp &g, const StageGrasp &sg, const Stage &st,
+                   const Eigen::Isometry3d &B, const ShapeSet &others);
+    double stage_score(int i, const Stage &st, const Eigen::Isometry3d &A, const Eigen::Isometry3d &B, uint32_t placed,
+                       bool by_place);
 
     // task_regrasp.cpp: re-grasping through the orientation graph
     struct Candidate {
@@ -85,6 +92,8 @@ private:
     std::vector<Candidate> candidates(int i, int j) const;
     bool on_table(const std::vector<Shape> &cells) const;
     void regrasp(int i, uint32_t placed, const ShapeSet &env, PieceTask &pt);
+    bool goal_leg_ok(int i, uint32_t placed, int k, int ri, const ShapeSet &env,
+                     const std::vector<Eigen::Vector3d> &goal_dirs);
 
     // task_sequence.cpp: assembly sequence by disassembly (10a), and the
     // search over every supported order when the first choice fails
@@ -107,6 +116,10 @@ private:
     // task_certify.cpp: the proof that a piece has no chain of stages
     void relax(char c);
     std::string blocked(int i, uint32_t placed);
+    std::string find_block(int i, uint32_t placed);
+    bool chain(char c, const std::vector<char> &held0, const std::function<bool(int)> &start_ok,
+               const std::vector<char> &at_goal, std::vector<char> &reached, std::vector<char> &held, bool early);
+    std::map<std::pair<int, uint32_t>, std::string> blocked_;
     const PieceResult &piece_result(int i, uint32_t placed);
     std::map<std::pair<int, uint32_t>, PieceResult> results_;
 };

@@ -1,6 +1,8 @@
-// build_task: reachability by the arm, not only the hand: an IK solution
-// free of collisions with a free straight TCP line to the pre-grasp or the
-// pre-target, and how easy a TCP pose is for the arm.
+// build_task: reachability by the arm, not only the hand: the installed
+// ArmCheck (the motion layer's prefilter, one predicate for both layers),
+// else (the task layer alone) an IK solution free of collisions with a free
+// straight TCP line to the pre-grasp or the pre-target; and how easy a TCP
+// pose is for the arm.
 #include "task_builder.hpp"
 
 #include <algorithm>
@@ -110,10 +112,30 @@ double Builder::tcp_score(const Eigen::Isometry3d &T) const
     return 0.5 * (1.0 + zh.normalized().dot(r.normalized()));
 }
 
-// -1 when no grasp of the stage is reachable at both ends; else the best
-// tcp_score (of the place TCP when by_place, of the pick TCP otherwise)
+// The arm's pick half of sg at A (ArmCheck::can_pick): the installed
+// predicate (the motion layer's), else this file's coarser check.
+bool Builder::arm_pick(int i, uint32_t placed, const Grasp &g, const StageGrasp &sg, const Eigen::Isometry3d &A,
+                       const ShapeSet &atA)
+{
+    if (!opt_.check_reachability) return true;
+    if (opt_.arm) return opt_.arm->can_pick(i, placed, g, sg, A);
+    return pick_reachable(g, sg.T_world_tcp_pick, atA);
+}
+
+// The place half of sg at B with the stage's directions (ArmCheck::can_place).
+bool Builder::arm_place(int i, uint32_t placed, const Grasp &g, const StageGrasp &sg, const Stage &st,
+                        const Eigen::Isometry3d &B, const ShapeSet &others)
+{
+    if (!opt_.check_reachability) return true;
+    if (opt_.arm) return opt_.arm->can_place(i, placed, g, sg, B, st.place_directions, st.place_lift_m);
+    return place_reachable(sc_.pieces[i].piece, g, sg, st, others);
+}
+
+// -1 when no grasp of the stage is reachable at both ends (A to B); else the
+// best tcp_score (of the place TCP when by_place, of the pick TCP otherwise)
 // among the reachable ones.
-double Builder::stage_score(int i, const Stage &st, const Eigen::Isometry3d &A, uint32_t placed, bool by_place)
+double Builder::stage_score(int i, const Stage &st, const Eigen::Isometry3d &A, const Eigen::Isometry3d &B,
+                            uint32_t placed, bool by_place)
 {
     if (st.feasible.empty()) return -1.0;
     std::vector<std::pair<double, int>> order;
@@ -123,20 +145,14 @@ double Builder::stage_score(int i, const Stage &st, const Eigen::Isometry3d &A, 
     }
     std::stable_sort(order.begin(), order.end());
     if (!opt_.check_reachability) return -order.front().first;
-    const char c = sc_.pieces[i].piece;
-    const PieceData &d = data(c);
+    const PieceData &d = data(sc_.pieces[i].piece);
     const ShapeSet atA = pieces_without(i, placed, &A), others = pieces_without(i, placed, nullptr);
     for (const auto &o : order) {
         const StageGrasp &sg = st.feasible[o.second];
         const Grasp &g = d.G[sg.grasp];
-        if (pick_reachable(g, sg.T_world_tcp_pick, atA) && place_reachable(c, g, sg, st, others)) return -o.first;
+        if (arm_pick(i, placed, g, sg, A, atA) && arm_place(i, placed, g, sg, st, B, others)) return -o.first;
     }
     return -1.0;
-}
-
-bool Builder::stage_usable(int i, const Stage &st, const Eigen::Isometry3d &A, uint32_t placed)
-{
-    return stage_score(i, st, A, placed, true) >= 0.0;
 }
 
 }  // namespace task_detail

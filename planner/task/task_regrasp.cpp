@@ -155,6 +155,23 @@ bool Builder::on_table(const std::vector<Shape> &cells) const
     return true;
 }
 
+// Grasp k turned by kPadRot[ri] can end the walk: the hand fits at the
+// goal, and with the motion layer's predicate installed the arm can place
+// it there too (else an intermediate pose is chosen for a last leg that no
+// grasp can finish: cs_111_1).
+bool Builder::goal_leg_ok(int i, uint32_t placed, int k, int ri, const ShapeSet &env,
+                          const std::vector<Eigen::Vector3d> &goal_dirs)
+{
+    const scene::PieceSpec &ps = sc_.pieces[i];
+    if (goal_dirs.empty()) return false;
+    const Grasp &g = data(ps.piece).G[k];
+    const uint32_t m = place_mask(check(ps.piece), g, kPadRot[ri], ps.goal, env, goal_dirs, opt_.place_lift_m);
+    if (!m) return false;
+    if (!opt_.arm || !opt_.check_reachability) return true;
+    return opt_.arm->can_place(i, placed, g, stage_grasp(g, kPadRot[ri], ps.goal, ps.goal, m), ps.goal, goal_dirs,
+                               opt_.place_lift_m);
+}
+
 void Builder::regrasp(int i, uint32_t placed, const ShapeSet &env, PieceTask &pt)
 {
     const scene::PieceSpec &ps = sc_.pieces[i];
@@ -209,8 +226,8 @@ void Builder::regrasp(int i, uint32_t placed, const ShapeSet &env, PieceTask &pt
                         counted = true;
                         tried++;
                     }
-                    Stage in = make_stage(i, poses.back(), P, true, env, (int)j - 1);
-                    const double s_in = stage_score(i, in, poses.back(), placed, true);
+                    double s_in;
+                    Stage in = arm_stage(i, poses.back(), P, true, env, (int)j - 1, placed, s_in);
                     if (s_in < 0.0) continue;
                     // Something must be able to pick it up here for the next leg.
                     const ShapeSet atP = pieces_without(i, placed, &P);
@@ -221,8 +238,7 @@ void Builder::regrasp(int i, uint32_t placed, const ShapeSet &env, PieceTask &pt
                         for (int ri = 0; ri < 3 && !placeable; ri++) {
                             if (!rot_ok(c, (int)k, ri)) continue;
                             if (next == F + 1)
-                                placeable = !goal_dirs.empty() &&
-                                            place_mask(pc, d.G[k], kPadRot[ri], ps.goal, env, goal_dirs, opt_.place_lift_m);
+                                placeable = goal_leg_ok(i, placed, (int)k, ri, env, goal_dirs);
                             else
                                 placeable = og.place_ok[next - 1][k][ri];
                         }
@@ -231,7 +247,7 @@ void Builder::regrasp(int i, uint32_t placed, const ShapeSet &env, PieceTask &pt
                     std::stable_sort(outs.begin(), outs.end());
                     double s_out = -1.0;
                     for (const auto &o : outs)
-                        if (pick_reachable(d.G[o.second], P * d.G[o.second].T_piece_tcp, atP)) {
+                        if (arm_pick(i, placed, d.G[o.second], stage_grasp(d.G[o.second], 0.0, P, P, 0), P, atP)) {
                             s_out = -o.first;
                             break;
                         }
@@ -259,8 +275,9 @@ void Builder::regrasp(int i, uint32_t placed, const ShapeSet &env, PieceTask &pt
             }
         }
         if (!ok) continue;
-        Stage fin = make_stage(i, poses.back(), ps.goal, false, env, (int)poses.size() - 1);
-        if (!stage_usable(i, fin, poses.back(), placed)) {
+        double s_fin;
+        Stage fin = arm_stage(i, poses.back(), ps.goal, false, env, (int)poses.size() - 1, placed, s_fin);
+        if (s_fin < 0.0) {
             last_why = "the last leg to the goal has no usable grasp";
             E[path[path.size() - 2]][path.back()] = -1;
             continue;

@@ -13,6 +13,12 @@
   plans; the first choice, written in, does not plan (exit 3 or 4).
 - Determinism: the same seed twice gives byte-identical plans of
   soma_cube_4 (the order search included).
+- One reachability predicate (ArmCheck): cubes the task layer used to
+  hand to a motion layer that refused them (exit 3) plan now, each plan
+  through the independent checker: scenegen cube seed 5 solution 1
+  orientation 3 (B's stage: the prefilter refused every grasp the task
+  layer had accepted), and the survey's cs_161_0 (the retreat ended where
+  the next stage's opening hand hit a neighbour: a 20 s timeout).
 Env: BIN (default $BUILD/bin, BUILD default build)."""
 import os
 import re
@@ -27,6 +33,10 @@ from taplib import check  # noqa: E402
 
 BIN = os.environ.get("BIN") or os.path.join(REPO, os.environ.get("BUILD", "build"), "bin")
 PLANNER = os.path.join(BIN, "planner")
+CHECKER = os.path.join(BIN, "plan_check")
+GEN = os.path.join(REPO, "tools", "scenegen", "scenegen.py")
+# (seed, solution, orientation) of scenegen cubes that were unknown (exit 3).
+WERE_UNKNOWN = ((5, 1, 3), (101610, 161, 0))
 CUBE4 = os.path.join(REPO, "scenes", "soma_cube_4.yaml")
 
 # V's cells at the goal (0.45, 0, 0.015), yaw 0: (0.45, 0), (0.48, 0), (0.45, 0.03); its
@@ -100,6 +110,15 @@ def main():
                 rc, err = plan(sc, os.path.join(tmp, "seq.wpf"), extra=["--dump-task", os.path.join(tmp, "seq.json")])
                 check(rc in want, "soma_cube_4 with %s as its sequence: exit %s" % (label, "/".join(map(str, want))),
                       "exit %d: %s" % (rc, err[-300:]))
+        for seed, sol, face in WERE_UNKNOWN:
+            name = "cube seed %d solution %d orientation %d" % (seed, sol, face)
+            sc, out = os.path.join(tmp, "u.yaml"), os.path.join(tmp, "u.wpf")
+            subprocess.run([sys.executable, GEN, "cube", "--seed", str(seed), "--solution", str(sol),
+                            "--orientation", str(face), "-o", sc], check=True)
+            rc, err = plan(sc, out)
+            ok = rc == 0 and subprocess.run([CHECKER, sc, out, "--quiet"], stdout=subprocess.DEVNULL,
+                                            stderr=subprocess.DEVNULL).returncode == 0
+            check(ok, "%s: planned, the plan passes plan_check" % name, "exit %d: %s" % (rc, err[-300:]))
         rc2, _ = plan(CUBE4, p2)
         same = rc1 == 0 and rc2 == 0 and open(p1, "rb").read() == open(p2, "rb").read()
         check(same, "soma_cube_4: the same seed twice, byte-identical plans")

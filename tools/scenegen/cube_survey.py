@@ -55,6 +55,10 @@ def reason_kind(line):
         return "no re-grasp chain"
     if "can pick it at its start" in line:
         return "no grasp at the start"
+    if "the arm places it at the goal with none" in line:
+        return "the arm places no grasp at the goal"
+    if "the arm picks it at its start with none" in line:
+        return "the arm picks with no grasp at the start"
     return "other"
 
 
@@ -96,7 +100,7 @@ def fmt_t(v):
     return "%.3f" % v if v is not None else "-"
 
 
-def summary(records, args_line, wall):
+def summary(records, args_line, wall, replay_note="the first planned pairs in survey order"):
     md = ["### The Soma cube: every solution on every face (`tools/scenegen/cube_survey.py`)", "",
           "`%s`, %s, %.0f s wall, load average %s; planner `--seed 1`; a solution's six faces are "
           "the distinct ways the whole 3x3x3 cube stands (the 24 rotations in classes of four that "
@@ -142,8 +146,7 @@ def summary(records, args_line, wall):
     if rp:
         ok = [r for r in rp if r["replay"]["cls"] == "assembled"]
         md += ["Physics (native lockstep link, `tools/dev/replay_local.py`, every piece within 2 mm / 2 deg and "
-               "no unplanned contact): %d of %d sampled plans assembled (the first planned pairs in survey "
-               "order)." % (len(ok), len(rp)), "",
+               "no unplanned contact): %d of %d sampled plans assembled (%s)." % (len(ok), len(rp), replay_note), "",
                "| pair | result | max position error [mm] | replay wall [s] | first unplanned episode |",
                "|---|---|---|---|---|"]
         for r in rp:
@@ -196,6 +199,8 @@ def main(argv=None):
     ap.add_argument("--out", default=os.path.join(REPO, "build", "cube-survey"))
     ap.add_argument("--label", help="with --from-json: the command lines of the runs, for the summary")
     ap.add_argument("--wall", type=float, default=0.0, help="with --from-json: the earlier run's wall time [s]")
+    ap.add_argument("--replay-note", default="the first planned pairs in survey order",
+                    help="with --from-json: how the replayed sample was drawn, for the summary")
     ap.add_argument("--results", metavar="FILE", help="put the summary into FILE (bench/RESULTS.md)")
     ap.add_argument("--bin", default=os.path.join(REPO, "build", "bin"))
     ap.add_argument("--exclude", metavar="FILE", action="append", default=[],
@@ -210,8 +215,10 @@ def main(argv=None):
                 records += json.load(f)
         for r in records:
             r["lowering_order"] = scenegen.cube_standing(r["solution"], scenegen.CUBE_DOWN_NAMES.index(r["face"]))[1]
+            if r["cls"] == "impossible":
+                r["kind"] = reason_kind(r["why"])
         md = summary(records, "%s (summarised from %s)" % (a.label or "cube_survey.py", ", ".join(
-            os.path.relpath(p, REPO) for p in a.from_json)), a.wall)
+            os.path.relpath(p, REPO) for p in a.from_json)), a.wall, a.replay_note)
         publish(a.results, md)
         sys.stdout.write(md)
         return 0
