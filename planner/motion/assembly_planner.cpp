@@ -207,6 +207,23 @@ bool AssemblyPlanner::grasp_part(int s, StagePlan &sp, const ob::PlannerTerminat
         failure_ = stage_name(s) + ": no feasible grasp is reachable by the arm at both the pick and the place";
         return false;
     }
+    // Every path of a grasp starts at the root with the hand opened there
+    // to that grasp's width: one that collides there is refused now, not
+    // after the time limit (the retreat's next_start_ok keeps one free).
+    std::string root_why;
+    for (int g = 0; g < (int)usable.size(); ++g) {
+        if (!usable[g]) continue;
+        const double w1 = kit_.open_width(s, g), w0 = root_width_m_ < 0.0 ? w1 : root_width_m_;
+        if (kit_.width_sweep_ok(root_->q, kit_.reach(s, g), w0, w1)) continue;
+        usable[g] = 0;
+        if (root_why.empty()) root_why = kit_.explain(root_->q, kit_.reach(s, g));
+        if (root_why.empty()) root_why = "while the fingers move to it";
+    }
+    if (std::find(usable.begin(), usable.end(), 1) == usable.end()) {
+        failure_ = stage_name(s) + ": the hand collides where the stage starts, at every usable grasp's opening (" +
+                   root_why + ")";
+        return false;
+    }
     asc_from_ = s;
     bad_edges_.clear();
     bias_goals_ = &bias_targets(s);
@@ -357,6 +374,7 @@ bool AssemblyPlanner::move_part(int s, StagePlan &sp, const ob::PlannerTerminati
         // (usually the pre-target), a lazy edge like any other.
         Node *back = add_node(retreat.back(), nearest_main(retreat.back()), false);
         reroot(back);
+        root_width_m_ = kit_.open_width(s, fg);
         return true;
     }
     failure_ = stage_name(s) + (ptc ? ": time limit reached while moving the piece to its target"
@@ -409,6 +427,7 @@ ob::PlannerStatus AssemblyPlanner::solve(const ob::PlannerTerminationCondition &
     }
     asc_from_ = 0;
     root_ = home_ = add_node(home, nullptr);
+    root_width_m_ = -1.0;
     if (S > 0 && !kit_.node_full(home, kit_.reach(0, -1))) {
         failure_ = "the home configuration is in collision";
         return ob::PlannerStatus::INVALID_START;

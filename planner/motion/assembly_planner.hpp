@@ -121,6 +121,7 @@ private:
     std::shared_ptr<ompl::NearestNeighbors<Node *>> fr_nn_;   // forest roots FR
     Node *root_ = nullptr;
     Node *home_ = nullptr;
+    double root_width_m_ = -1.0;                              // hand opening at the root; < 0: at home (unchecked sweep)
     int asc_from_ = 0;                                        // first stage new nodes are associated with
     std::vector<std::vector<std::vector<Asc>>> asc_;          // [stage][fg] associated nodes
     std::vector<std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>> fg_axes_;  // [stage][fg] (gcp, z)

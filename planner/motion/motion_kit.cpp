@@ -18,6 +18,12 @@ constexpr double kGripSqueeze_m = 0.004;
 // Goal configurations kept per grasp (IK branches in the sampling box and
 // nearest the reference first); each costs three verified lines.
 constexpr size_t kGoalsPerGrasp = 2;
+// Steps of a finger width change checked at one configuration: below the
+// fingers' thickness, so the steps' boxes cover the swept volume [m].
+constexpr double kWidthSweepStep_m = 0.002;
+// Halvings of a line's step before the joint chord stands in (2^6 pieces of
+// a 5 mm step: below edge_resolution for any joint jump line() accepts).
+constexpr int kLineEdgeMaxDepth = 6;
 
 MotionKit::MotionKit(const AssemblyTask &task, const Arm &arm, World &world, const gripper_params_t &gripper,
                      const MotionParams &p, MotionStats &stats)
@@ -145,6 +151,7 @@ bool MotionKit::line(const Q &q0, const Eigen::Isometry3d &T_target, const Momen
     // stepping went through a singularity or changed IK branch.
     const double max_joint_step = 0.2;
     Q prev = q0;
+    Eigen::Isometry3d T_prev = T0;
     for (int k = 1; k <= n; ++k) {
         const Eigen::Isometry3d Td = interpolate_pose(T0, T_target, (double)k / n);
         // Damped-least-squares stepping (the paper's inverse-Jacobian
@@ -175,14 +182,25 @@ bool MotionKit::line(const Q &q0, const Eigen::Isometry3d &T_target, const Momen
             if (why) *why = "joint jump (singularity)";
             return false;
         }
-        if (!node_full(q, m) || !edge_full(prev, q, m)) {
+        if (!node_full(q, m) || !line_edge(prev, q, T_prev, Td, m, 0)) {
             if (why) *why = "collision";
             return false;
         }
         out.push_back(q);
         prev = q;
+        T_prev = Td;
     }
     return true;
+}
+
+bool MotionKit::line_edge(const Q &a, const Q &b, const Eigen::Isometry3d &Ta, const Eigen::Isometry3d &Tb,
+                          const Moment &m, int depth) {
+    if (q_maxnorm(a, b) <= p_.edge_resolution) return true;
+    if (depth >= kLineEdgeMaxDepth) return edge_full(a, b, m);
+    const Eigen::Isometry3d Tm = interpolate_pose(Ta, Tb, 0.5);
+    Q qm;
+    if (!arm_.ik_nearest(Tm, a, qm) || !node_full(qm, m)) return false;
+    return line_edge(a, qm, Ta, Tm, m, depth + 1) && line_edge(qm, b, Tm, Tb, m, depth + 1);
 }
 
 bool MotionKit::rotation_ok(const Q &q, const Moment &m_at_r1, double r0, double r1) {
@@ -363,13 +381,11 @@ bool MotionKit::plan_retreat(int s, int fg, const Eigen::Vector3d &a, const Q &q
         return false;
     }
     const Eigen::Isometry3d Tt = arm_.tcp_world(q_placed);
-    // The next stage opens the hand where the retreat ends (its first step),
-    // to at most width_max: the end must leave room for that (cs_161_0: the
-    // fingers opening there would have pushed a neighbour).
-    Moment m_open = leave(s, fg, 0.0);
-    m_open.width_m = gripper_.width_max_m;
-    const Eigen::Isometry3d targets[2] = {Tt * Eigen::Translation3d(0, 0, -p_.retreat_m),
-                                          Eigen::Translation3d(-a * p_.d_preasm) * Tt};
+    // Back along the approach, else along -a; twice as far back last, for
+    // fingers still beside the piece at the first end (next_start_ok).
+    const Eigen::Isometry3d targets[3] = {Tt * Eigen::Translation3d(0, 0, -p_.retreat_m),
+                                          Eigen::Translation3d(-a * p_.d_preasm) * Tt,
+                                          Tt * Eigen::Translation3d(0, 0, -2.0 * p_.retreat_m)};
     for (const Eigen::Isometry3d &T : targets) {
         T_retreat = T;
         if (!line(q_placed, T_retreat, m, retreat, why)) continue;
@@ -377,12 +393,34 @@ bool MotionKit::plan_retreat(int s, int fg, const Eigen::Vector3d &a, const Q &q
             if (why) *why = "pad rotation back to 0 collides";
             continue;
         }
-        if (!node_full(retreat.back(), m_open)) {
-            if (why) *why = "opening the hand fully after the retreat collides";
+        if (!next_start_ok(s, fg, retreat.back())) {
+            if (why) *why = "the next stage's hand collides where the retreat ends";
             continue;
         }
         return true;
     }
+    return false;
+}
+
+bool MotionKit::width_sweep_ok(const Q &q, Moment m, double w0_m, double w1_m) {
+    const int n = std::max(1, (int)std::ceil(std::fabs(w1_m - w0_m) / kWidthSweepStep_m));
+    for (int k = 1; k <= n; ++k) {
+        m.width_m = w0_m + (w1_m - w0_m) * k / n;
+        if (!node_full(q, m)) return false;
+    }
+    return true;
+}
+
+bool MotionKit::next_start_ok(int s, int fg, const Q &q) {
+    const int sn = s + 1;
+    // Fully open: the moment the tree grows with (cs_161_0: fingers opening
+    // there would have pushed a neighbour).
+    if (!node_full(q, sn < num_stages() ? reach(sn, -1) : done())) return false;
+    if (sn >= num_stages()) return true;
+    // The next stage opens (or closes) the hand from this release width to
+    // its grasp's, with its tolerance clearance (ur10e_formation1: T's root).
+    for (int fn = 0; fn < (int)stages_[sn]->feasible.size(); ++fn)
+        if (width_sweep_ok(q, reach(sn, fn), open_width(s, fg), open_width(sn, fn))) return true;
     return false;
 }
 

@@ -103,10 +103,23 @@ public:
     // edge. out gets the steps (last = at target). why on failure.
     bool line(const Q &q0, const Eigen::Isometry3d &T_target, const Moment &m, std::vector<Q> &out,
               std::string *why = nullptr);
+    // A line's stretch between two of its steps (configurations a, b at TCP
+    // poses Ta, Tb) as a follower of the line takes it: IK along the straight
+    // TCP path, halved until no joint moves more than edge_resolution (the
+    // joint chord strays from it where joints move fast: ur3e_formation1,
+    // 0.1 mm of self contact plan_check found on a line).
+    bool line_edge(const Q &a, const Q &b, const Eigen::Isometry3d &Ta, const Eigen::Isometry3d &Tb, const Moment &m,
+                   int depth);
     // The checks line() makes before its first step (no collision check, no
     // IK): the rotation to T_target is within kLineMaxRotation and q0 is
     // conditioned well enough for Jacobian tracking.
     bool line_can_start(const Q &q0, const Eigen::Isometry3d &T_target, std::string *why = nullptr) const;
+    // The fingers from w0_m to w1_m at q under moment m, in steps (w1_m checked, w0_m not).
+    bool width_sweep_ok(const Q &q, Moment m, double w0_m, double w1_m);
+    // Where stage s's retreat (grasp fg) ends, stage s + 1 can start: free
+    // with the hand fully open, and for some grasp of stage s + 1 the hand
+    // opened from fg's release width to that grasp's under its reach moment.
+    bool next_start_ok(int s, int fg, const Q &q);
     // Pad rotation from r0 to r1 at configuration q (held piece or open fingers).
     bool rotation_ok(const Q &q, const Moment &m_at_r1, double r0, double r1);
 
