@@ -24,6 +24,12 @@ constexpr double kWidthSweepStep_m = 0.002;
 // Halvings of a line's step before the joint chord stands in (2^6 pieces of
 // a 5 mm step: below edge_resolution for any joint jump line() accepts).
 constexpr int kLineEdgeMaxDepth = 6;
+// A line's joint chord stands for its path while its midpoint is this close
+// to the path's (IK) midpoint: 1e-4 rad moves no arm point more than ~0.13 mm [rad].
+constexpr double kLineChordDeviation_rad = 1e-4;
+// Damping of the Newton steps to a line's midpoint: far below the lines'
+// sigma_min (UR5E_SIGMA_LINE_PLAN_M), so nearly undamped [m].
+constexpr double kLineNewtonDamping = 1e-4;
 
 MotionKit::MotionKit(const AssemblyTask &task, const Arm &arm, World &world, const gripper_params_t &gripper,
                      const MotionParams &p, MotionStats &stats)
@@ -196,10 +202,17 @@ bool MotionKit::line(const Q &q0, const Eigen::Isometry3d &T_target, const Momen
 bool MotionKit::line_edge(const Q &a, const Q &b, const Eigen::Isometry3d &Ta, const Eigen::Isometry3d &Tb,
                           const Moment &m, int depth) {
     if (q_maxnorm(a, b) <= p_.edge_resolution) return true;
-    if (depth >= kLineEdgeMaxDepth) return edge_full(a, b, m);
     const Eigen::Isometry3d Tm = interpolate_pose(Ta, Tb, 0.5);
-    Q qm;
-    if (!arm_.ik_nearest(Tm, a, qm) || !node_full(qm, m)) return false;
+    Q chord;
+    for (int j = 0; j < UR5E_DOF; ++j) chord[j] = 0.5 * (a[j] + b[j]);
+    // The path's midpoint by Newton from the chord's (a few times cheaper
+    // than every analytic branch); the analytic one where that stalls.
+    Q qm = chord;
+    if (!arm_.dls_solve(Tm, qm, kLineNewtonDamping, 4, 1e-9, 1e-9) && !arm_.ik_nearest(Tm, a, qm)) return false;
+    // Where the chord stays on the path (nearly everywhere) it is checked as
+    // any edge, at no more cost than before.
+    if (depth >= kLineEdgeMaxDepth || q_maxnorm(qm, chord) <= kLineChordDeviation_rad) return edge_full(a, b, m);
+    if (!node_full(qm, m)) return false;
     return line_edge(a, qm, Ta, Tm, m, depth + 1) && line_edge(qm, b, Tm, Tb, m, depth + 1);
 }
 
