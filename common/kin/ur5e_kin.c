@@ -31,6 +31,20 @@ void kin_mat_mul(const double A[16], const double B[16], double C[16])
 {
     double R[16];
     int r, c, k;
+    if (A[12] == 0.0 && A[13] == 0.0 && A[14] == 0.0 && A[15] == 1.0 && B[12] == 0.0 && B[13] == 0.0 &&
+        B[14] == 0.0 && B[15] == 1.0) {
+        /* Both rigid (every FK frame): the bottom row's products are known,
+         * 36 multiplications instead of 64 (the planner's hottest call). */
+        for (r = 0; r < 3; r++) {
+            const double *a = A + 4 * r;
+            for (c = 0; c < 3; c++) R[4 * r + c] = a[0] * B[c] + a[1] * B[4 + c] + a[2] * B[8 + c];
+            R[4 * r + 3] = a[0] * B[3] + a[1] * B[7] + a[2] * B[11] + a[3];
+        }
+        R[12] = R[13] = R[14] = 0.0;
+        R[15] = 1.0;
+        memcpy(C, R, sizeof R);
+        return;
+    }
     for (r = 0; r < 4; r++)
         for (c = 0; c < 4; c++) {
             double s = 0.0;
@@ -533,6 +547,34 @@ static double sym6_min_eig(const double S_in[36])
     for (int i = 1; i < 6; i++)
         if (S[7 * i] < m) m = S[7 * i];
     return m;
+}
+
+/* J^T J - s^2 I positive definite (Cholesky's pivots all > 0) exactly
+ * when every eigenvalue of J^T J exceeds s^2: the threshold test without
+ * the Jacobi sweeps. */
+int ur5e_sigma_min_above(const double J[36], double s)
+{
+    double L[36];
+    for (int r = 0; r < 6; r++)
+        for (int c = 0; c <= r; c++) {
+            double v = 0;
+            for (int k = 0; k < 6; k++) v += J[6 * k + r] * J[6 * k + c];
+            if (r == c) v -= s * s;
+            L[6 * r + c] = v;
+        }
+    for (int j = 0; j < 6; j++) {
+        double d = L[7 * j];
+        for (int k = 0; k < j; k++) d -= L[6 * j + k] * L[6 * j + k];
+        if (!(d > 0.0)) return 0;
+        d = sqrt(d);
+        L[7 * j] = d;
+        for (int i = j + 1; i < 6; i++) {
+            double v = L[6 * i + j];
+            for (int k = 0; k < j; k++) v -= L[6 * i + k] * L[6 * j + k];
+            L[6 * i + j] = v / d;
+        }
+    }
+    return 1;
 }
 
 double ur5e_sigma_min(const double J[36])

@@ -62,6 +62,9 @@ void ur5e_jacobian(const double q[UR5E_DOF], const double tool_in_flange[16], do
  * under a rotation of the frame J is expressed in. Mixed units: rows 0..2
  * are m/rad, rows 3..5 rad/rad; called sigma_min [m/rad] below. */
 double ur5e_sigma_min(const double J[36]);
+/* 1 when ur5e_sigma_min(J) > s (s >= 0), else 0; by one Cholesky
+ * factorisation of J^T J - s^2 I, several times cheaper (the planner's lines). */
+int ur5e_sigma_min_above(const double J[36], double s);
 
 /* How close to a singularity each program lets a line segment come, one set
  * of thresholds for all of them (sigma_min of the tool-point Jacobian):

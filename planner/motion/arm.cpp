@@ -107,6 +107,13 @@ double Arm::sigma_min(const Q &q) const {
     return ur5e_sigma_min(Jr);
 }
 
+bool Arm::sigma_min_above(const Q &q, double s) const {
+    prof::Scope timed(prof::Kinematics);
+    double Jr[36];
+    ur_jacobian(model_, q.data(), tcp_in_flange_rm_, Jr);
+    return ur5e_sigma_min_above(Jr, s) != 0;
+}
+
 Eigen::Matrix<double, 6, 1> pose_error(const Eigen::Isometry3d &current, const Eigen::Isometry3d &target) {
     Eigen::Matrix<double, 6, 1> e;
     e.head<3>() = target.translation() - current.translation();

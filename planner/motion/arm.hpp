@@ -55,6 +55,7 @@ public:
     void jacobian(const Q &q, Eigen::Matrix<double, 6, 6> &J) const;
     // Smallest singular value of the TCP Jacobian [m/rad] (0 at a singularity).
     double sigma_min(const Q &q) const;
+    bool sigma_min_above(const Q &q, double s) const;   // sigma_min(q) > s, cheaper
 
     // Damped-least-squares step towards a TCP pose from q (one resolved-rate
     // solve, iterated until the pose error is below tol or iters run out).

@@ -138,7 +138,7 @@ bool MotionKit::line_can_start(const Q &q0, const Eigen::Isometry3d &T_target, s
         if (why) *why = "rotation too large for one straight line";
         return false;
     }
-    if (arm_.sigma_min(q0) < UR5E_SIGMA_LINE_PLAN_M) {
+    if (!arm_.sigma_min_above(q0, UR5E_SIGMA_LINE_PLAN_M)) {
         if (why) *why = "line starts too close to a singularity for Jacobian tracking";
         return false;
     }
@@ -180,7 +180,7 @@ bool MotionKit::line(const Q &q0, const Eigen::Isometry3d &T_target, const Momen
             if (why) *why = "joint limit";
             return false;
         }
-        if (arm_.sigma_min(q) < UR5E_SIGMA_LINE_PLAN_M) {
+        if (!arm_.sigma_min_above(q, UR5E_SIGMA_LINE_PLAN_M)) {
             if (why) *why = "too close to a singularity for Jacobian tracking";
             return false;
         }
