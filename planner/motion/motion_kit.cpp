@@ -18,6 +18,18 @@ constexpr double kGripSqueeze_m = 0.004;
 // Goal configurations kept per grasp (IK branches in the sampling box and
 // nearest the reference first); each costs three verified lines.
 constexpr size_t kGoalsPerGrasp = 2;
+// Steps of a finger width change checked at one configuration: below the
+// fingers' thickness, so the steps' boxes cover the swept volume [m].
+constexpr double kWidthSweepStep_m = 0.002;
+// Halvings of a line's step before the joint chord stands in (2^6 pieces of
+// a 5 mm step: below edge_resolution for any joint jump line() accepts).
+constexpr int kLineEdgeMaxDepth = 6;
+// A line's joint chord stands for its path while its midpoint is this close
+// to the path's (IK) midpoint: 1e-4 rad moves no arm point more than ~0.13 mm [rad].
+constexpr double kLineChordDeviation_rad = 1e-4;
+// Damping of the Newton steps to a line's midpoint: far below the lines'
+// sigma_min (UR5E_SIGMA_LINE_PLAN_M), so nearly undamped [m].
+constexpr double kLineNewtonDamping = 1e-4;
 
 MotionKit::MotionKit(const AssemblyTask &task, const Arm &arm, World &world, const gripper_params_t &gripper,
                      const MotionParams &p, MotionStats &stats)
@@ -126,7 +138,7 @@ bool MotionKit::line_can_start(const Q &q0, const Eigen::Isometry3d &T_target, s
         if (why) *why = "rotation too large for one straight line";
         return false;
     }
-    if (arm_.sigma_min(q0) < UR5E_SIGMA_LINE_PLAN_M) {
+    if (!arm_.sigma_min_above(q0, UR5E_SIGMA_LINE_PLAN_M)) {
         if (why) *why = "line starts too close to a singularity for Jacobian tracking";
         return false;
     }
@@ -145,6 +157,7 @@ bool MotionKit::line(const Q &q0, const Eigen::Isometry3d &T_target, const Momen
     // stepping went through a singularity or changed IK branch.
     const double max_joint_step = 0.2;
     Q prev = q0;
+    Eigen::Isometry3d T_prev = T0;
     for (int k = 1; k <= n; ++k) {
         const Eigen::Isometry3d Td = interpolate_pose(T0, T_target, (double)k / n);
         // Damped-least-squares stepping (the paper's inverse-Jacobian
@@ -167,7 +180,7 @@ bool MotionKit::line(const Q &q0, const Eigen::Isometry3d &T_target, const Momen
             if (why) *why = "joint limit";
             return false;
         }
-        if (arm_.sigma_min(q) < UR5E_SIGMA_LINE_PLAN_M) {
+        if (!arm_.sigma_min_above(q, UR5E_SIGMA_LINE_PLAN_M)) {
             if (why) *why = "too close to a singularity for Jacobian tracking";
             return false;
         }
@@ -175,14 +188,32 @@ bool MotionKit::line(const Q &q0, const Eigen::Isometry3d &T_target, const Momen
             if (why) *why = "joint jump (singularity)";
             return false;
         }
-        if (!node_full(q, m) || !edge_full(prev, q, m)) {
+        if (!node_full(q, m) || !line_edge(prev, q, T_prev, Td, m, 0)) {
             if (why) *why = "collision";
             return false;
         }
         out.push_back(q);
         prev = q;
+        T_prev = Td;
     }
     return true;
+}
+
+bool MotionKit::line_edge(const Q &a, const Q &b, const Eigen::Isometry3d &Ta, const Eigen::Isometry3d &Tb,
+                          const Moment &m, int depth) {
+    if (q_maxnorm(a, b) <= p_.edge_resolution) return true;
+    const Eigen::Isometry3d Tm = interpolate_pose(Ta, Tb, 0.5);
+    Q chord;
+    for (int j = 0; j < UR5E_DOF; ++j) chord[j] = 0.5 * (a[j] + b[j]);
+    // The path's midpoint by Newton from the chord's (a few times cheaper
+    // than every analytic branch); the analytic one where that stalls.
+    Q qm = chord;
+    if (!arm_.dls_solve(Tm, qm, kLineNewtonDamping, 4, 1e-9, 1e-9) && !arm_.ik_nearest(Tm, a, qm)) return false;
+    // Where the chord stays on the path (nearly everywhere) it is checked as
+    // any edge, at no more cost than before.
+    if (depth >= kLineEdgeMaxDepth || q_maxnorm(qm, chord) <= kLineChordDeviation_rad) return edge_full(a, b, m);
+    if (!node_full(qm, m)) return false;
+    return line_edge(a, qm, Ta, Tm, m, depth + 1) && line_edge(qm, b, Tm, Tb, m, depth + 1);
 }
 
 bool MotionKit::rotation_ok(const Q &q, const Moment &m_at_r1, double r0, double r1) {
@@ -232,42 +263,50 @@ int MotionKit::pick_direction(const std::vector<Eigen::Vector3d> &w, ompl::RNG &
     return rng.uniformInt(0, (int)w.size() - 1);
 }
 
-const std::vector<char> &MotionKit::usable(int s) {
-    if (!usable_[s].empty() || stages_[s]->feasible.empty()) return usable_[s];
+bool MotionKit::pick_side_ok(int s, int fg) {
     const uint64_t c0 = stats_.node_checks + stats_.edge_checks;
-    const Stage &st = *stages_[s];
-    usable_[s].assign(st.feasible.size(), 0);
+    const StageGrasp &g = stages_[s]->feasible[fg];
     Q ref;
     for (int j = 0; j < UR5E_DOF; ++j) ref[j] = 0.0;
-    std::vector<Q> sols, tmp, lift, ins, low, ret;
-    Eigen::Isometry3d T_lift, T_ret;
-    for (int fg = 0; fg < (int)st.feasible.size(); ++fg) {
-        const StageGrasp &g = st.feasible[fg];
-        // Pick side: a configuration at the grasp with a clear line back to
-        // the pre-grasp and a clear lift.
-        bool pick_ok = false;
-        arm_.ik_all(g.T_world_tcp_pick, ref, sols);
-        for (const Q &q : sols) {
-            if (!node_full(q, reach(s, fg))) continue;
-            if (!line(q, pregrasp_pose(s, fg), reach(s, fg), tmp)) continue;
-            if (!plan_lift(s, fg, q, lift, T_lift, nullptr)) continue;
-            pick_ok = true;
-            break;
-        }
-        if (!pick_ok) continue;
-        // Place side: some direction with a pre-target, an insertion line and a retreat.
-        bool place_ok = false;
-        for (const Eigen::Vector3d &a : directions(s, fg)) {
-            Q q_pre;
-            if (plan_insertion(s, fg, a, ref, q_pre, ins, low) &&
-                plan_retreat(s, fg, a, low.empty() ? ins.back() : low.back(), ret, T_ret, nullptr)) {
-                place_ok = true;
-                break;
-            }
-        }
-        usable_[s][fg] = place_ok;
+    std::vector<Q> sols, tmp, lift;
+    Eigen::Isometry3d T_lift;
+    bool ok = false;
+    arm_.ik_all(g.T_world_tcp_pick, ref, sols);
+    for (const Q &q : sols) {
+        if (!node_full(q, reach(s, fg))) continue;
+        if (!line(q, pregrasp_pose(s, fg), reach(s, fg), tmp)) continue;
+        if (!plan_lift(s, fg, q, lift, T_lift, nullptr)) continue;
+        ok = true;
+        break;
     }
     stats_.prefilter_checks += stats_.node_checks + stats_.edge_checks - c0;
+    return ok;
+}
+
+bool MotionKit::place_side_ok(int s, int fg) {
+    const uint64_t c0 = stats_.node_checks + stats_.edge_checks;
+    Q ref;
+    for (int j = 0; j < UR5E_DOF; ++j) ref[j] = 0.0;
+    std::vector<Q> ins, low, ret;
+    Eigen::Isometry3d T_ret;
+    bool ok = false;
+    for (const Eigen::Vector3d &a : directions(s, fg)) {
+        Q q_pre;
+        if (plan_insertion(s, fg, a, ref, q_pre, ins, low) &&
+            plan_retreat(s, fg, a, low.empty() ? ins.back() : low.back(), ret, T_ret, nullptr)) {
+            ok = true;
+            break;
+        }
+    }
+    stats_.prefilter_checks += stats_.node_checks + stats_.edge_checks - c0;
+    return ok;
+}
+
+const std::vector<char> &MotionKit::usable(int s) {
+    if (!usable_[s].empty() || stages_[s]->feasible.empty()) return usable_[s];
+    const Stage &st = *stages_[s];
+    usable_[s].assign(st.feasible.size(), 0);
+    for (int fg = 0; fg < (int)st.feasible.size(); ++fg) usable_[s][fg] = pick_side_ok(s, fg) && place_side_ok(s, fg);
     return usable_[s];
 }
 
@@ -355,16 +394,47 @@ bool MotionKit::plan_retreat(int s, int fg, const Eigen::Vector3d &a, const Q &q
         return false;
     }
     const Eigen::Isometry3d Tt = arm_.tcp_world(q_placed);
-    T_retreat = Tt * Eigen::Translation3d(0, 0, -p_.retreat_m);
-    if (!line(q_placed, T_retreat, m, retreat, why)) {
-        T_retreat = Eigen::Translation3d(-a * p_.d_preasm) * Tt;
-        if (!line(q_placed, T_retreat, m, retreat, why)) return false;
+    // Back along the approach, else along -a; twice as far back last, for
+    // fingers still beside the piece at the first end (next_start_ok).
+    const Eigen::Isometry3d targets[3] = {Tt * Eigen::Translation3d(0, 0, -p_.retreat_m),
+                                          Eigen::Translation3d(-a * p_.d_preasm) * Tt,
+                                          Tt * Eigen::Translation3d(0, 0, -2.0 * p_.retreat_m)};
+    for (const Eigen::Isometry3d &T : targets) {
+        T_retreat = T;
+        if (!line(q_placed, T_retreat, m, retreat, why)) continue;
+        if (r != 0.0 && !rotation_ok(retreat.back(), leave(s, fg, 0.0), r, 0.0)) {
+            if (why) *why = "pad rotation back to 0 collides";
+            continue;
+        }
+        if (!next_start_ok(s, fg, retreat.back())) {
+            if (why) *why = "the next stage's hand collides where the retreat ends";
+            continue;
+        }
+        return true;
     }
-    if (r != 0.0 && !rotation_ok(retreat.back(), leave(s, fg, 0.0), r, 0.0)) {
-        if (why) *why = "pad rotation back to 0 collides";
-        return false;
+    return false;
+}
+
+bool MotionKit::width_sweep_ok(const Q &q, Moment m, double w0_m, double w1_m) {
+    const int n = std::max(1, (int)std::ceil(std::fabs(w1_m - w0_m) / kWidthSweepStep_m));
+    for (int k = 1; k <= n; ++k) {
+        m.width_m = w0_m + (w1_m - w0_m) * k / n;
+        if (!node_full(q, m)) return false;
     }
     return true;
+}
+
+bool MotionKit::next_start_ok(int s, int fg, const Q &q) {
+    const int sn = s + 1;
+    // Fully open: the moment the tree grows with (cs_161_0: fingers opening
+    // there would have pushed a neighbour).
+    if (!node_full(q, sn < num_stages() ? reach(sn, -1) : done())) return false;
+    if (sn >= num_stages()) return true;
+    // The next stage opens (or closes) the hand from this release width to
+    // its grasp's, with its tolerance clearance (ur10e_formation1: T's root).
+    for (int fn = 0; fn < (int)stages_[sn]->feasible.size(); ++fn)
+        if (width_sweep_ok(q, reach(sn, fn), open_width(s, fg), open_width(sn, fn))) return true;
+    return false;
 }
 
 static double path_length(const std::vector<Q> &path) {
