@@ -228,6 +228,16 @@ void World::merge_and_create_contacts()
         }
         dJointID j = dJointCreateContact(world_, contact_group_, &ct);
         dJointAttach(j, c.b1, c.b2);
+        // The held piece on its support (table, obstacle, piece): the press.
+        const int held_body = grip_.held_piece >= 0 ? body_first_piece_ + grip_.held_piece : -1;
+        const bool robot = t1->robot || t2->robot;
+        if (held_body >= 0 && !robot && (t1->body_id == held_body || t2->body_id == held_body)) {
+            dJointSetFeedback(j, &support_fb_[(size_t)num_support_]);
+            // ODE's f1 is on the first non-null body (dJointAttach swaps a null body 1).
+            const dBodyID hb = pieces_[(size_t)grip_.held_piece].body;
+            support_held_is_1_[(size_t)num_support_] = c.b1 == hb || !c.b1;
+            num_support_++;
+        }
         stats_.contacts_made++;
         monitor_.touch(t1->body_id, t2->body_id, c.geom.depth);
     }
@@ -256,9 +266,35 @@ void World::update_anchors()
     }
 }
 
+void World::measure_press()
+{
+    // After the step: the support's upward force on the piece the hand held
+    // (the one the contacts were made for); a change of hold closes a set-down.
+    const int held = grip_.held_piece;
+    double fz = 0;
+    for (int k = 0; k < num_support_; k++) {
+        const dJointFeedback &fb = support_fb_[(size_t)k];
+        fz += support_held_is_1_[(size_t)k] ? fb.f1[2] : fb.f2[2];
+    }
+    const int now = monitor_.held_piece();
+    if (held >= 0 && held == press_piece_) {
+        if (num_support_ == 0) press_now_.airborne = true;
+        double &peak = press_now_.airborne ? press_now_.press_n : press_now_.pick_press_n;
+        peak = std::max(peak, fz);
+        press_now_.t_s = time_s_;
+    }
+    if (now != press_piece_) {
+        if (press_piece_ >= 0) set_downs_.push_back(press_now_);
+        press_piece_ = now;
+        press_now_ = SetDown{};
+        press_now_.piece = now;
+    }
+}
+
 void World::collide()
 {
     num_raw_ = 0;
+    num_support_ = 0;
     dSpaceCollide(space_, this, &World::near_callback);
     merge_and_create_contacts();
 }

@@ -117,6 +117,17 @@ std::string report_json(World &w, const ReportInfo &info)
     o += "  \"unplanned_robot_contacts\": " + std::to_string(m.robot_contacts()) + ",\n";
     o += "  \"unplanned_piece_motions\": " + std::to_string(m.piece_moves()) + ",\n";
     o += "  \"grip_centring_moves\": " + std::to_string(m.grip_centring_moves()) + ",\n";
+    // Each release: how hard the held piece pressed on its support (set-down press).
+    std::string sds;
+    double max_press = 0;
+    for (size_t k = 0; k < w.set_downs().size(); k++) {
+        const SetDown &d = w.set_downs()[k];
+        max_press = std::max(max_press, d.press_n);
+        sds += std::string(k ? ",\n" : "") + "    {\"piece\": \"" + sc.pieces[(size_t)d.piece].piece + "\", \"t_s\": " +
+               num(d.t_s) + ", \"press_n\": " + num(d.press_n) + ", \"pick_press_n\": " + num(d.pick_press_n) + "}";
+    }
+    o += "  \"set_downs\": [\n" + sds + (sds.empty() ? "" : "\n") + "  ],\n";
+    o += "  \"max_set_down_press_n\": " + num(max_press) + ",\n";
     std::string eps;
     for (size_t k = 0; k < m.episodes().size(); k++) {
         const Episode &e = m.episodes()[k];

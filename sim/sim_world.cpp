@@ -64,6 +64,9 @@ World::World(const scene::Scene &scene, const WorldParams &params, double grippe
     order_.resize((size_t)params_.contact_capacity);
     patch_.resize((size_t)params_.contact_capacity);
     made_.resize((size_t)params_.contact_capacity);
+    support_fb_.resize((size_t)params_.contact_capacity);
+    support_held_is_1_.resize((size_t)params_.contact_capacity);
+    set_downs_.reserve(256);
 
     build_world();
     build_static();

@@ -170,6 +170,18 @@ struct GripperState {
     int held_piece = -1;         // index of the piece the fingers are closed on, or -1
 };
 
+// One release of a held piece: the press of the piece on its support (the
+// vertical force from the table or the pieces under it, not the pads) while
+// the hand held it. A set-down that pushes the piece into its support shows
+// in press_n; the pick (the piece still resting) is kept apart.
+struct SetDown {
+    int piece = -1;              // pieces_ index
+    double t_s = 0;              // sim time of the release (last held step) [s]
+    double press_n = 0;          // largest upward support force on the piece from lift-off to release [N]
+    double pick_press_n = 0;     // the same before lift-off, at the pick [N]
+    bool airborne = false;       // the piece has been off every support during the hold
+};
+
 // Counters of the physics itself, for the report.
 struct WorldStats {
     long steps = 0;              // physics steps taken
@@ -220,6 +232,7 @@ public:
     const WorldParams &params() const { return params_; }
     const scene::Scene &scene() const { return scene_; }
     const Monitor &monitor() const { return monitor_; }
+    const std::vector<SetDown> &set_downs() const { return set_downs_; }
     Monitor &monitor() { return monitor_; }
 
     // Pose of the piece frame (scene convention: origin at the centre of cell
@@ -357,6 +370,15 @@ private:
     std::vector<int> order_;         // scratch for merging, same capacity
     std::vector<int> patch_;         // scratch for the reduction, same capacity
     std::vector<dContact> made_;     // scratch, same capacity
+    // Contact joints between the held piece and a non-robot body this step,
+    // with their feedback (capacity contact_capacity; set-down press).
+    std::vector<dJointFeedback> support_fb_;
+    std::vector<char> support_held_is_1_;   // the held piece is the joint's body 1
+    int num_support_ = 0;
+    int press_piece_ = -1;           // piece of the hold being measured, -1 none
+    SetDown press_now_;              // that hold so far
+    std::vector<SetDown> set_downs_; // every release so far
+    void measure_press();
     int num_raw_ = 0;
     std::vector<Eigen::Isometry3d> scratch_pose_;  // per piece, for the monitor
     std::vector<Eigen::Vector3d> scratch_lv_, scratch_av_;
