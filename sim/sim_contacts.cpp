@@ -266,7 +266,7 @@ void World::update_anchors()
     }
 }
 
-void World::measure_press()
+void World::measure_press(bool grip_closing)
 {
     // After the step: the support's upward force on the piece the hand held
     // (the one the contacts were made for); a change of hold closes a set-down.
@@ -282,7 +282,13 @@ void World::measure_press()
         double &peak = press_now_.airborne ? press_now_.press_n : press_now_.pick_press_n;
         peak = std::max(peak, fz);
         press_now_.t_s = time_s_;
+        if (!grip_closing && std::isnan(press_now_.z_release_m))
+            press_now_.z_release_m = scratch_pose_[(size_t)held].translation().z();
     }
+    // A released piece that has come to rest lands: its drop.
+    for (SetDown &d : set_downs_)
+        if (std::isnan(d.drop_m) && !std::isnan(d.z_release_m) && d.piece != now && monitor_.at_rest(d.piece))
+            d.drop_m = d.z_release_m - scratch_pose_[(size_t)d.piece].translation().z();
     if (now != press_piece_) {
         if (press_piece_ >= 0) set_downs_.push_back(press_now_);
         press_piece_ = now;

@@ -124,7 +124,8 @@ std::string report_json(World &w, const ReportInfo &info)
         const SetDown &d = w.set_downs()[k];
         max_press = std::max(max_press, d.press_n);
         sds += std::string(k ? ",\n" : "") + "    {\"piece\": \"" + sc.pieces[(size_t)d.piece].piece + "\", \"t_s\": " +
-               num(d.t_s) + ", \"press_n\": " + num(d.press_n) + ", \"pick_press_n\": " + num(d.pick_press_n) + "}";
+               num(d.t_s) + ", \"press_n\": " + num(d.press_n) + ", \"pick_press_n\": " + num(d.pick_press_n) +
+               ", \"drop_m\": " + num(d.drop_m) + "}";
     }
     o += "  \"set_downs\": [\n" + sds + (sds.empty() ? "" : "\n") + "  ],\n";
     o += "  \"max_set_down_press_n\": " + num(max_press) + ",\n";

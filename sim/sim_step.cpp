@@ -187,7 +187,7 @@ void World::read_state()
         }
     read_piece_state();
     monitor_.end_step(closing, scratch_pose_, scratch_lv_, scratch_av_);
-    measure_press();
+    measure_press(closing);
     grip_.held_piece = monitor_.held_piece();
     check_blowup(scratch_pose_, scratch_lv_, scratch_av_);
 }

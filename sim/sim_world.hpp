@@ -180,6 +180,11 @@ struct SetDown {
     double press_n = 0;          // largest upward support force on the piece from lift-off to release [N]
     double pick_press_n = 0;     // the same before lift-off, at the pick [N]
     bool airborne = false;       // the piece has been off every support during the hold
+    // The drop: the piece's height when the grip stopped squeezing (the
+    // release command) above the height it came to rest at after it [m];
+    // NaN until it has come to rest. Release height minus tracking error and sag.
+    double z_release_m = NAN;
+    double drop_m = NAN;
 };
 
 // Counters of the physics itself, for the report.
@@ -378,7 +383,7 @@ private:
     int press_piece_ = -1;           // piece of the hold being measured, -1 none
     SetDown press_now_;              // that hold so far
     std::vector<SetDown> set_downs_; // every release so far
-    void measure_press();
+    void measure_press(bool grip_closing);
     int num_raw_ = 0;
     std::vector<Eigen::Isometry3d> scratch_pose_;  // per piece, for the monitor
     std::vector<Eigen::Vector3d> scratch_lv_, scratch_av_;
