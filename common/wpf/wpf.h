@@ -33,6 +33,7 @@ extern "C" {
 #define WPF_GRIP_ROT_MAX_RAD    1.5707963267948966  /* |grip r| <= pi/2 [rad] */
 #define WPF_TOLERANCE_MAX_M     0.05   /* largest `tolerance` position [m] */
 #define WPF_TOLERANCE_MAX_RAD   0.5    /* largest `tolerance` rotation [rad] */
+#define WPF_RELEASE_MAX_M       0.01   /* largest `release` height [m] (a drop, not a throw) */
 
 /* Consistency of a line segment's `to` with FK(q) and the plan's tcp
  * (wpf_check_kinematics). */
@@ -93,6 +94,7 @@ typedef struct {
     double tolerance_m;                  /* optional `tolerance`: start-pose error the planner kept clear of [m] */
     double tolerance_rad;                /* [rad] (both 0 when absent) */
     int tolerance_line;                  /* its source line, 0 when absent (a plan from before the keyword) */
+    double release_m;                    /* optional `release`: each place releases this far above its pose [m] (0 when absent) */
     int num_parts;
     wpf_part_pose_t parts[WPF_MAX_PART_POSES];
     int num_segments;

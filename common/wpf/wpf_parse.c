@@ -141,6 +141,21 @@ static int kw_tolerance(parser_t *ps, const keyword_t *k, const token_t *tok, in
     return WPF_OK;
 }
 
+/* release H_M: every place opens the hand H above the piece's pose and the
+ * piece drops onto its support (the checker carries it to there). */
+static int kw_release(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
+{
+    double h;
+    int rc;
+    (void)k; (void)ntok; (void)line_len;
+    if ((rc = wpfp_parse_number(ps, &tok[1], "a release height [m]", &h)) != WPF_OK) return rc;
+    if (h < 0.0 || h > WPF_RELEASE_MAX_M)
+        return wpfp_fail(ps, ps->lineno, tok[1].col, "release height %.9g m out of range, expected 0 <= h <= %g", h,
+                         WPF_RELEASE_MAX_M);
+    ps->plan->release_m = h;
+    return WPF_OK;
+}
+
 static int kw_home(parser_t *ps, const keyword_t *k, const token_t *tok, int ntok, int line_len)
 {
     (void)k; (void)ntok; (void)line_len;
@@ -389,6 +404,7 @@ static const keyword_t top_keywords[] = {
     {"tcp", 0, 7, "tcp x y z qw qx qy qz", HDR_TCP, check_header_once, kw_tcp},
     {"home", 0, UR5E_DOF, "home j1 j2 j3 j4 j5 j6", HDR_HOME, check_header_once, kw_home},
     {"tolerance", 0, 2, "tolerance POS_M ROT_RAD", HDR_TOLERANCE, check_header_once, kw_tolerance},
+    {"release", 0, 1, "release H_M", HDR_RELEASE, check_header_once, kw_release},
     {"part", 0, 9, "part P k x y z qw qx qy qz", -1, check_before_segments, kw_part},
     {"joint", 0, 0, "joint", -1, NULL, kw_joint},
     {"line", 0, 1, "line v", -1, NULL, kw_line},
@@ -453,7 +469,7 @@ static int handle_line_tokens(parser_t *ps, const token_t *tok, int ntok, int li
     rc = dispatch(ps, top_keywords, sizeof top_keywords / sizeof top_keywords[0], 0, tok, ntok, line_len);
     if (rc != KW_NOT_FOUND) return rc;
     return wpfp_fail(ps, ps->lineno, kw->col,
-                "unknown keyword '%s', expected one of robot scene tcp home tolerance part joint line grip event",
+                "unknown keyword '%s', expected one of robot scene tcp home tolerance release part joint line grip event",
                 wpfp_tok_str(kw, shown, sizeof shown));
 }
 

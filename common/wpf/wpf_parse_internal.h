@@ -20,7 +20,7 @@ typedef struct {
 typedef enum { BLOCK_NONE = 0, BLOCK_JOINT, BLOCK_LINE } block_t;
 
 /* The once-only header lines, by slot in parser_t.header_line. */
-enum { HDR_ROBOT = 0, HDR_SCENE, HDR_TCP, HDR_HOME, HDR_TOLERANCE, HDR_COUNT };
+enum { HDR_ROBOT = 0, HDR_SCENE, HDR_TCP, HDR_HOME, HDR_TOLERANCE, HDR_RELEASE, HDR_COUNT };
 
 typedef struct {
     wpf_plan_t *plan;

@@ -163,6 +163,11 @@ std::string format_plan(const Plan &plan)
         num(out, plan.tolerance_rad, "tolerance");
         out += "\n";
     }
+    if (plan.release_m >= 0.0) {
+        out += "release";
+        num(out, plan.release_m, "release");
+        out += "\n";
+    }
     for (const PartPose &pp : plan.parts) {
         out += "part";
         piece_index(out, pp.piece, pp.k);

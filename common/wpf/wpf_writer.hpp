@@ -41,6 +41,9 @@ struct Plan {
     // `tolerance POS_M ROT_RAD`: the start-pose error the planner kept clear
     // of (its --pose-tolerance); omitted when negative
     double tolerance_m = -1.0, tolerance_rad = -1.0;
+    // `release H_M`: every place opens the hand H above the piece's pose;
+    // omitted when negative
+    double release_m = -1.0;
     std::vector<PartPose> parts;
     std::vector<Segment> segments;
     std::vector<std::string> header_comments;                 // written as "# ..." lines at the top
