@@ -19,6 +19,9 @@
 #include "task/task_json.hpp"
 
 #include "io/atomic_file.h"
+extern "C" {
+#include "wpf/wpf.h"
+}
 
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
@@ -50,7 +53,7 @@ constexpr int kExitImpossible = 4;  // the task layer proved that no plan exists
 void usage(FILE *f) {
     std::fprintf(f,
                  "usage: planner SCENE -o PLAN [--seed N] [--time-limit S] [--algorithm paper|baseline] "
-                 "[--pose-tolerance MM DEG] [--verbose] [--stats-json FILE] [--dump-task FILE]\n"
+                 "[--pose-tolerance MM DEG] [--release-height-mm MM] [--verbose] [--stats-json FILE] [--dump-task FILE]\n"
                  "       planner SCENE --dump-task FILE [--seed N]\n");
 }
 
@@ -227,6 +230,7 @@ struct Options {
     uint64_t seed = 1;
     double time_limit_s = 60.0;
     double pose_tol_m = plan::kPoseToleranceDefault_m, pose_tol_rad = plan::kPoseToleranceDefault_rad;
+    double release_height_m = plan::kReleaseHeightDefault_m;
     bool verbose = false;
 };
 
@@ -266,6 +270,15 @@ int parse_args(int argc, char **argv, Options &o) {
             }
             o.pose_tol_m = m * 1e-3;
             o.pose_tol_rad = d * M_PI / 180.0;
+        } else if (a == "--release-height-mm") {
+            const char *v = value("--release-height-mm");
+            double mm = 0;
+            if (!parse_nonneg_double(v, mm) || mm * 1e-3 > WPF_RELEASE_MAX_M) {
+                std::fprintf(stderr, "planner: --release-height-mm: '%s' is not a height 0..%g mm\n", v,
+                             WPF_RELEASE_MAX_M * 1e3);
+                return kExitBadInput;
+            }
+            o.release_height_m = mm * 1e-3;
         } else if (a == "--algorithm") {
             o.algorithm = value("--algorithm");
             if (o.algorithm != "paper" && o.algorithm != "baseline") {
@@ -494,6 +507,7 @@ int main(int argc, char **argv) {
     mp.verbose = o.verbose;
     mp.lift_m = topt.lift_m;
     mp.retreat_m = topt.retreat_m;
+    mp.release_height_m = o.release_height_m;
     plan::MotionStats stats;
     plan::MotionKit kit(task, arm, world, sc.gripper, mp, stats);
 
@@ -549,6 +563,7 @@ int main(int argc, char **argv) {
         wpf::Plan out_plan = plan::make_plan(sc, task, arm, r.steps, header);
         out_plan.tolerance_m = o.pose_tol_m;   // what the clearances above were kept for
         out_plan.tolerance_rad = o.pose_tol_rad;
+        out_plan.release_m = o.release_height_m;   // the places end this far above their poses
         wpf::write_plan(o.out_path, out_plan);
     } catch (const std::exception &e) {
         std::fprintf(stderr, "planner: %s\n", e.what());

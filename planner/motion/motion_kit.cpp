@@ -207,10 +207,14 @@ Eigen::Isometry3d MotionKit::standoff_pose(int s, int fg, double extra) const {
 
 static bool horizontal(const Eigen::Vector3d &a) { return std::fabs(a.z()) < 0.5; }
 
+Eigen::Isometry3d MotionKit::release_pose(int s, int fg) const {
+    return Eigen::Translation3d(0, 0, p_.release_height_m) * stages_[s]->feasible[fg].T_world_tcp_place;
+}
+
 Eigen::Isometry3d MotionKit::insert_pose(int s, int fg, const Eigen::Vector3d &a) const {
-    const Eigen::Isometry3d &T = stages_[s]->feasible[fg].T_world_tcp_place;
-    if (!horizontal(a) || stages_[s]->place_lift_m <= 0.0) return T;
-    return Eigen::Translation3d(0, 0, stages_[s]->place_lift_m) * T;
+    const double lift_m = stages_[s]->place_lift_m;
+    if (!horizontal(a) || lift_m <= p_.release_height_m) return release_pose(s, fg);
+    return Eigen::Translation3d(0, 0, lift_m) * stages_[s]->feasible[fg].T_world_tcp_place;
 }
 
 Eigen::Isometry3d MotionKit::pretarget_pose(int s, int fg, const Eigen::Vector3d &a) const {
@@ -332,14 +336,15 @@ bool MotionKit::plan_insertion(int s, int fg, const Eigen::Vector3d &a, const Q 
     const StageGrasp &g = stages_[s]->feasible[fg];
     const Moment mc = carry(s, fg, g.pad_rotation_rad);
     const Eigen::Isometry3d T_ins = insert_pose(s, fg, a);
-    const bool raised = !T_ins.isApprox(g.T_world_tcp_place, 0.0);
+    const Eigen::Isometry3d T_rel = release_pose(s, fg);
+    const bool raised = !T_ins.isApprox(T_rel, 0.0);
     std::vector<Q> sols;
     arm_.ik_all(pretarget_pose(s, fg, a), ref, sols);
     for (const Q &q : sols) {
         if (!node_full(q, mc)) continue;
         if (!line(q, T_ins, mc, insertion)) continue;
         lower.clear();
-        if (raised && !line(insertion.back(), g.T_world_tcp_place, mc, lower)) continue;
+        if (raised && !line(insertion.back(), T_rel, mc, lower)) continue;
         q_pre = q;
         return true;
     }
@@ -512,7 +517,7 @@ void MotionKit::emit_stage(const StagePlan &sp, std::vector<Step> &out) const {
     out.push_back(line_step(sp.insertion, sp.T_insert, p_.speed_approach_m_s, carry(s, fg, r), "insert",
                             sp.lower.empty() ? WPF_CONTACT_END : WPF_CONTACT_NONE));
     if (!sp.lower.empty())
-        out.push_back(line_step(sp.lower, g.T_world_tcp_place, p_.speed_approach_m_s, carry(s, fg, r), "lower", WPF_CONTACT_END));
+        out.push_back(line_step(sp.lower, release_pose(s, fg), p_.speed_approach_m_s, carry(s, fg, r), "lower", WPF_CONTACT_END));
     out.push_back(event_step(Step::Place, st.piece, st.k_to));
     out.push_back(grip_step(wo, r, "release"));
     out.push_back(line_step(sp.retreat, sp.T_retreat, p_.speed_approach_m_s, leave(s, fg, r), "retreat", WPF_CONTACT_START));

@@ -20,6 +20,10 @@ namespace plan {
 
 // Largest rotation of the TCP along one straight line [rad] (135 degrees).
 constexpr double kLineMaxRotation = 0.75 * M_PI;
+// Every place and set-down ends this far above the piece's resting pose and
+// the piece drops from there: a stiff servo at the exact resting height
+// pressed it into its support (planner/README.md, "Release height") [m].
+constexpr double kReleaseHeightDefault_m = 0.0005;
 
 struct MotionParams {
     double pr = 0.3;                  // probability of a grasp / connect attempt per iteration
@@ -37,6 +41,7 @@ struct MotionParams {
     double pregrasp_distance = 0.06;  // pre-grasp offset along -TCP z [m] (task layer's value)
     double lift_m = 0.04;             // straight lift after the pick, world +z [m]
     double retreat_m = 0.06;          // straight retreat after the release, along -TCP z [m]
+    double release_height_m = kReleaseHeightDefault_m;  // release this far above the resting pose, world +z [m]
     // Line speeds are the transit speed (common/traj): the executive slows the
     // contact ends (TC_CONTACT_ZONE_M at TC_CONTACT_ZONE_M_S) itself.
     double speed_approach_m_s = TC_LINE_TRANSIT_M_S; // line speed near pieces [m/s]
@@ -118,6 +123,8 @@ public:
     // place_lift for a horizontal direction (the piece slides in just above
     // its support and is lowered at the end).
     Eigen::Isometry3d insert_pose(int s, int fg, const Eigen::Vector3d &a) const;
+    // The TCP where the hand opens: the place pose raised by release_height_m.
+    Eigen::Isometry3d release_pose(int s, int fg) const;
     Eigen::Isometry3d pretarget_pose(int s, int fg, const Eigen::Vector3d &a) const;
     // The place directions usable with grasp fg (Stage::place_directions
     // filtered by StageGrasp::place_dir_mask).

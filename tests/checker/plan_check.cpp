@@ -12,7 +12,8 @@
 //   - at every pick the TCP through FK holds the piece at its declared pose
 //     by a valid parallel grasp (approach face exposed, pads on the outer faces
 //     of one cell row, grip width matching), and at every place the piece
-//     carried by that grasp arrives at its declared pose;
+//     carried by that grasp arrives at its declared pose (raised by the
+//     plan's release height, from which it drops onto that pose);
 //   - every intermediate pose rests stably on the table;
 //   - the declared start poses are the scene's starts, and every piece ends
 //     at its goal.
@@ -648,8 +649,11 @@ struct Checker {
                 if (held != sg.piece) { fail(where(si) + ": place of a piece that is not held"); ok = false; break; }
                 auto dk = declared.find({sg.piece, sg.k});
                 Isometry3d now = held_pose_world(q);
+                // The hand opens the plan's release height above the pose;
+                // the piece drops onto it (FORMAT.md `release`).
+                const Isometry3d drop_from = Eigen::Translation3d(0, 0, plan.release_m) * dk->second;
                 double dp, dr;
-                pose_err(now, dk->second, &dp, &dr);
+                pose_err(now, drop_from, &dp, &dr);
                 if (dp > kPoseTolM * 10 || dr > kPoseTolRad * 10) {
                     char b[200];
                     snprintf(b, sizeof b, "%s: carried piece is %.3f mm / %.4f rad away from pose %d", where(si).c_str(), dp * 1e3, dr, sg.k);

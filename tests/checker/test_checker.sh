@@ -63,6 +63,14 @@ p = L[i].split(); p[3] = "%.6f" % (float(p[3]) + 0.01); L[i] = " ".join(p)' "dif
 mutate wrong_pick '
 i = next(k for k, l in enumerate(L) if l.startswith("event pick"))
 p = L[i].split(); L[i] = " ".join(p[:3] + ["1"])' "not at the pose"
+# the release line removed: the hand opens above each pose, which the
+# checker then no longer expects (the plan must say where it releases)
+mutate no_release '
+i = next(k for k, l in enumerate(L) if l.startswith("release ")); del L[i]' "away from pose"
+# a release line that says the hand opens 1 mm higher than it does
+mutate wrong_release '
+i = next(k for k, l in enumerate(L) if l.startswith("release "))
+L[i] = "release %.6f" % (float(L[i].split()[1]) + 0.001)' "away from pose"
 # a truncated plan
 mutate truncated '
 L[:] = L[: len(L) // 2]' ""
