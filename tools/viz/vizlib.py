@@ -307,6 +307,7 @@ class Plan:
         self.tcp = np.eye(4)          # TCP in the flange frame
         self.home = None
         self.tolerance = None         # (m, rad) of the optional tolerance line
+        self.release_m = 0.0          # optional release line: places open this far above the pose [m]
         self.parts = {}               # (piece, k) -> 4x4 in the base frame
         self.segments = []            # dicts with "kind": joint/line/grip/event, "line" (1-based)
 
@@ -376,6 +377,8 @@ def load_plan(path):
             p.home = np.array(_floats(args, 6, path, ln, "home"))
         elif kw == "tolerance":
             p.tolerance = tuple(_floats(args, 2, path, ln, "tolerance"))   # [m], [rad]
+        elif kw == "release":
+            p.release_m = _floats(args, 1, path, ln, "release")[0]   # the piece drops from there (FORMAT.md)
         elif kw == "part":
             if len(args) != 9 or not piece_name_ok(args[0]) or not args[1].isdigit():
                 raise VizError(f"{path}:{ln}: part: expected 'part P k x y z qw qx qy qz'")
