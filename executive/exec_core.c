@@ -326,7 +326,10 @@ static step_result_t grip_wait(exec_core_t *c, const exec_feedback_t *fb, const 
     }
     /* Only feedback answering a SYNC at or after the first grip setpoint counts. */
     int current = fb->counter == c->grip_counter || ur5e_can_counter_after(fb->counter, c->grip_counter);
-    if (current && (fb->grip_status & (UR5E_CAN_GRIP_STATUS_REACHED | UR5E_CAN_GRIP_STATUS_STALLED)) &&
+    /* A stall ends a grip only once the pads finished turning (msgs/CAN_PROTOCOL.md section 4). */
+    int stalled_turned = (fb->grip_status & UR5E_CAN_GRIP_STATUS_STALLED) &&
+                         fabs(fb->grip_rotation_rad - seg->rotation_rad) <= UR5E_CAN_GRIP_ROT_AT_SETPOINT_RAD;
+    if (current && ((fb->grip_status & UR5E_CAN_GRIP_STATUS_REACHED) || stalled_turned) &&
         c->fsm.state == FSM_RUNNING)
         return STEP_DONE;
     if ((double)c->grip_ticks * c->dt > EXEC_GRIP_TIMEOUT_S) {

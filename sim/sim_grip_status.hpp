@@ -11,12 +11,13 @@
 #include <cstdint>
 
 #include "sim_world.hpp"
+#include "can/ur5e_can.h"
 
 namespace sim {
 
 struct GripStatusParams {
     double reached_width_m = 5e-4;   // REACHED: |width - command| below this [m] ...
-    double reached_rot_rad = 2e-3;   // ... and |rotation - command| below this [rad]
+    double reached_rot_rad = UR5E_CAN_GRIP_ROT_AT_SETPOINT_RAD;  // ... and |rotation - command| below this [rad]
     double moving_width_m_s = 1e-3;  // MOVING: finger rate above this [m/s] ...
     double moving_rot_rad_s = 1e-2;  // ... or pad rate above this [rad/s]
     double stall_time_s = 0.02;      // STALLED (still): closing, not moving, force near the limit this long [s]

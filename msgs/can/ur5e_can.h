@@ -118,6 +118,11 @@ extern "C" {
 #define UR5E_CAN_GRIP_STATUS_STALLED 0x04u /* fingers stopped on an object */
 #define UR5E_CAN_GRIP_STATUS_FAULT   0x08u
 #define UR5E_CAN_GRIP_STATUS_MASK    0x0Fu
+/* The pads are at their rotation setpoint within this [rad] (REACHED's band).
+ * STALLED says only the fingers stopped: a grip that also turns the pads ends
+ * when STALLED and the measured rotation is within this (the pads turn a held
+ * piece, and a transit begun mid-turn sweeps it where no plan checked). */
+#define UR5E_CAN_GRIP_ROT_AT_SETPOINT_RAD 2e-3
 
 /* Emergency error codes (CANopen-like classes). 0 = error cleared. */
 #define UR5E_CAN_EMCY_NO_ERROR          0x0000u

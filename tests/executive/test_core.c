@@ -302,6 +302,51 @@ static void test_grip_timeout_and_home(void)
     tap_end();
 }
 
+/* Issue 14: the pads turn a held piece (grip with a rotation after the pick) while the fingers stay
+ * STALLED on it; the transit after that grip must wait until the pads reached their rotation. */
+static void test_stall_waits_for_rotation(void)
+{
+    tap_begin("core: a grip that turns a held piece ends when the pads reach the rotation, not at the stall");
+    const double rot_rad = 1.5707963267948966, pad_speed_rad_s = 3.0;
+    plan_begin(&g_plan, HOME, 0.16);
+    g_plan.num_parts = 1;
+    g_plan.parts[0].piece = 'L';
+    plan_add_joint(&g_plan, 1, (const double(*)[UR5E_DOF])&ABOVE);
+    plan_add_line(&g_plan, 0.05, DOWN);
+    plan_add_grip(&g_plan, 0.02, 0.0);   /* stalls on the 30 mm piece */
+    plan_add_event(&g_plan, WPF_SEG_PICK, 'L', 0);
+    plan_add_line(&g_plan, 0.05, ABOVE);
+    const int turn_seg = g_plan.num_segments;
+    plan_add_grip(&g_plan, 0.02, rot_rad);   /* still stalled: only the pads move */
+    plan_add_joint(&g_plan, 1, (const double(*)[UR5E_DOF])&ABOVE2);
+    wpf_error_t err;
+    CHECK(exec_core_init(&g_core, &g_plan, &g_traj, 0.002, &err) == 0, "init: %s", err.msg);
+    sim_arm_t arm;
+    sim_arm_init(&arm, HOME, 0.0);
+    arm.piece_w_m = 0.03;
+    arm.rot_speed_rad_s = pad_speed_rad_s;
+    exec_feedback_t fb;
+    sim_arm_feedback(&arm, &fb);
+    CHECK(exec_core_ready(&g_core, &fb) == 0 && exec_core_start(&g_core) == 0, "start: %s", g_core.fault_text);
+    exec_setpoint_t sp;
+    long turn_ticks = 0;
+    double rot_at_transit = -1;
+    for (long t = 0; t < 20000 && !fsm_is_terminal(g_core.fsm.state); t++) {
+        g_core.counter = (uint16_t)t;
+        CHECK(exec_core_tick(&g_core, &fb, EXEC_CMD_NONE, &sp) == 0, "tick %ld", t);
+        if (g_core.seg == turn_seg) turn_ticks++;
+        if (g_core.seg == turn_seg + 1 && rot_at_transit < 0) rot_at_transit = arm.rot_rad;
+        sim_arm_step(&arm, &sp, (uint16_t)t, 0.002, &fb);
+    }
+    CHECK(g_core.fsm.state == FSM_DONE, "state %s (%s)", fsm_state_name(g_core.fsm.state), g_core.fault_text);
+    CHECK(fabs(rot_at_transit - rot_rad) <= UR5E_CAN_GRIP_ROT_AT_SETPOINT_RAD,
+          "the transit began with the pads at %.4f rad of %.4f", rot_at_transit, rot_rad);
+    /* The turn takes rot / speed (0.52 s = 262 ticks); the stall alone would have ended it at once. */
+    CHECK((double)turn_ticks * 0.002 >= 0.95 * rot_rad / pad_speed_rad_s, "the turning grip lasted %ld ticks",
+          turn_ticks);
+    tap_end();
+}
+
 static void test_singular_line_refused(void)
 {
     tap_begin("core: a line through the wrist singularity is refused at load, naming the plan line");
@@ -831,6 +876,7 @@ int main(void)
     test_hold(EXEC_CMD_ABORT, WPF_SEG_JOINT, FSM_FAULT, EXEC_FAULT_ABORT);
     test_hold(EXEC_CMD_ESTOP, WPF_SEG_LINE, FSM_ESTOP, EXEC_FAULT_ESTOP_COMMAND);
     test_grip_timeout_and_home();
+    test_stall_waits_for_rotation();
     test_singular_line_refused();
     test_limit_layer();
     test_blocked_joint_segment();

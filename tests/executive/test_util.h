@@ -90,6 +90,7 @@ typedef struct {
     double rot_rad;            /* pad rotation [rad] */
     double piece_w_m;          /* piece between the fingers [m], 0 = none */
     double grip_speed_m_s;     /* finger speed [m/s] */
+    double rot_speed_rad_s;    /* pad speed [rad/s], 0 = the pads turn at once */
     uint16_t counter;          /* counter of the last setpoint applied */
     uint8_t status;            /* gripper status bits */
 } sim_arm_t;
@@ -121,8 +122,12 @@ static inline void sim_arm_step(sim_arm_t *a, const exec_setpoint_t *sp, uint16_
         a->width_m += target > a->width_m ? step : -step;
         if (a->piece_w_m > 0 && target < a->piece_w_m && a->width_m < a->piece_w_m) a->width_m = a->piece_w_m;
     }
-    a->rot_rad = sp->grip_rotation_rad;
-    int reached = fabs(a->width_m - target) < 1e-9;
+    double rot_step = a->rot_speed_rad_s * dt;   /* like the sim: STALLED while the pads still turn */
+    if (a->rot_speed_rad_s <= 0 || fabs(sp->grip_rotation_rad - a->rot_rad) <= rot_step)
+        a->rot_rad = sp->grip_rotation_rad;
+    else
+        a->rot_rad += sp->grip_rotation_rad > a->rot_rad ? rot_step : -rot_step;
+    int reached = fabs(a->width_m - target) < 1e-9 && a->rot_rad == sp->grip_rotation_rad;
     a->status = (uint8_t)((stalled ? UR5E_CAN_GRIP_STATUS_STALLED : 0) | (reached ? UR5E_CAN_GRIP_STATUS_REACHED : 0) |
                           (!stalled && !reached ? UR5E_CAN_GRIP_STATUS_MOVING : 0));
     a->counter = counter;
