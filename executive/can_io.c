@@ -3,6 +3,7 @@
 
 #include <errno.h>
 #include <poll.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/socket.h>
@@ -10,6 +11,19 @@
 #include <unistd.h>
 
 #include "can/can_link.h"
+
+/* An I/O failure: on stderr, and the first one kept so the fault can name its cause. */
+static void io_error(can_io_t *io, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void io_error(can_io_t *io, const char *fmt, ...)
+{
+    char msg[CAN_IO_ERROR_BYTES];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    fprintf(stderr, "executive: %s\n", msg);
+    if (io->first_error[0] == '\0') snprintf(io->first_error, sizeof io->first_error, "%s", msg);
+}
 
 int64_t can_io_now_ns(void)
 {
@@ -139,7 +153,7 @@ int can_io_poll(can_io_t *io, int timeout_ms)
             int pr = poll(&pfd, 1, timeout_ms);
             if (pr < 0) {
                 if (errno == EINTR) return processed;
-                fprintf(stderr, "executive: poll CAN socket %s: %s\n", io->ifname, strerror(errno));
+                io_error(io, "poll CAN socket %s: %s", io->ifname, strerror(errno));
                 return -1;
             }
             if (pr == 0) return processed;
@@ -151,7 +165,7 @@ int can_io_poll(can_io_t *io, int timeout_ms)
         if (r == CAN_LINK_RX_NONE) return processed;
         if (r == CAN_LINK_RX_RESET) continue;   /* fd link: the queued frames follow */
         if (r < 0) {
-            fprintf(stderr, "executive: --can %s\n", why);
+            io_error(io, "--can %s", why);
             return -1;
         }
         io->rx_frames++;
@@ -195,14 +209,12 @@ static int send_frame(can_io_t *io, const struct can_frame *f, const char *what)
         }
         if (n < 0 && errno == EINTR) continue;
         if (n < 0)
-            fprintf(stderr, "executive: write %s frame 0x%03x to %s: %s\n", what, (unsigned)f->can_id, io->ifname,
-                    strerror(errno));
+            io_error(io, "write %s frame 0x%03x to %s: %s", what, (unsigned)f->can_id, io->ifname, strerror(errno));
         else
-            fprintf(stderr, "executive: write %s frame to %s: short write %zd of %zu bytes\n", what, io->ifname, n,
-                    sizeof *f);
+            io_error(io, "write %s frame to %s: short write %zd of %zu bytes", what, io->ifname, n, sizeof *f);
         return -1;
     }
-    fprintf(stderr, "executive: write %s frame to %s: interrupted repeatedly\n", what, io->ifname);
+    io_error(io, "write %s frame to %s: interrupted repeatedly", what, io->ifname);
     return -1;
 }
 

@@ -22,6 +22,8 @@
 #define CAN_IO_FB_GRIP  0x08u
 #define CAN_IO_FB_ALL   0x0Fu
 
+#define CAN_IO_ERROR_BYTES 256   /* one I/O failure message, e.g. "--can fd:4: recvmsg: the other end closed the link" */
+
 typedef struct {
     int fd;                          /* CAN_RAW socket or fd: link, -1 when closed */
     char ifname[IF_NAMESIZE];        /* --can SPEC: interface name or fd:N */
@@ -48,6 +50,7 @@ typedef struct {
     int64_t rx_stale;                /* feedback frames with an old counter (dropped) [count] */
     int64_t rx_overflow;             /* frames the kernel dropped (SO_RXQ_OVFL) [count] */
     int64_t tx_frames;               /* frames sent [count] */
+    char first_error[CAN_IO_ERROR_BYTES];  /* the first I/O failure's message, "" when none: the fault names it */
 } can_io_t;
 
 /* Open the link `--can ifname` names: a CAN_RAW socket bound to the

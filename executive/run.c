@@ -254,7 +254,8 @@ static exec_cmd_t take_inputs(run_ctx_t *c, int64_t now_ns)
     if (sig_stop_received && !fsm_is_terminal(c->core.fsm.state))
         exec_core_fault(&c->core, EXEC_FAULT_SIGNAL, 0, 0, "stopped by signal %d", (int)sig_stop_received);
     if (c->io_failed && !fsm_is_terminal(c->core.fsm.state))
-        exec_core_fault(&c->core, EXEC_FAULT_CAN_IO, 0, 0, "CAN/LCM I/O failed (see the message above)");
+        exec_core_fault(&c->core, EXEC_FAULT_CAN_IO, 0, 0, "CAN/LCM I/O failed: %s",
+                        c->can.first_error[0] ? c->can.first_error : "LCM (see the message above)");
     return cmd;
 }
 
