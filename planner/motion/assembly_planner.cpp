@@ -300,7 +300,7 @@ bool AssemblyPlanner::grasp_part(int s, StagePlan &sp, const ob::PlannerTerminat
 bool AssemblyPlanner::move_part(int s, StagePlan &sp, const ob::PlannerTerminationCondition &ptc) {
     const int fg = sp.fg;
     const StageGrasp &g = kit_.stage(s).feasible[fg];
-    const Moment mc = kit_.carry(s, fg, g.pad_rotation_rad);
+    const Moment mc = kit_.transit(s, fg, g.pad_rotation_rad);
     const int key = key_of(mc);
     asc_from_ = s + 1;
     bad_edges_.clear();

@@ -212,7 +212,7 @@ bool BaselinePlanner::grasp_stage(int s, const Q &cur, const ob::PlannerTerminat
 // RNG, the first with an insertion, a retreat and a path to its pre-target.
 bool BaselinePlanner::place_stage(int s, const ob::PlannerTerminationCondition &ptc, double budget_s, StagePlan &sp) {
     const StageGrasp &g = kit_.stage(s).feasible[sp.fg];
-    const Moment mc = kit_.carry(s, sp.fg, g.pad_rotation_rad);
+    const Moment mc = kit_.transit(s, sp.fg, g.pad_rotation_rad);
     std::vector<Eigen::Vector3d> w = kit_.directions(s, sp.fg);
     bool placed = false;
     while (!w.empty() && !ptc) {

@@ -27,6 +27,10 @@ struct Moment {
     int grasp = -1;             // Carry: index into the stage's feasible grasps (Stage::feasible)
     double width_m = 0.0;       // gripper opening [m]
     double pad_rot_rad = 0.0;   // pad rotation [rad]; in Carry it turns the held piece about TCP y
+    // Carry through free space (joint transit, pad turn in the air): the held
+    // piece keeps kHeldTransitClearance_m from resting pieces; false on the lift and insertion
+    // lines, where face contact is the point.
+    bool transit = false;
 };
 
 // Collision questions for the motion layer. Implementations count nothing;

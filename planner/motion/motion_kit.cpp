@@ -59,6 +59,12 @@ Moment MotionKit::carry(int s, int fg, double rot) const {
     return m;
 }
 
+Moment MotionKit::transit(int s, int fg, double rot) const {
+    Moment m = carry(s, fg, rot);
+    m.transit = true;
+    return m;
+}
+
 Moment MotionKit::leave(int s, int fg, double rot) const {
     Moment m;
     m.stage = s;
@@ -321,7 +327,7 @@ bool MotionKit::plan_lift(int s, int fg, const Q &q_grasp, std::vector<Q> &lift,
             T_lift = Tg * Eigen::Translation3d(0, 0, -h);
             if (!line(q_grasp, T_lift, m, lift, why)) return false;
         }
-        if (r == 0.0 || rotation_ok(lift.back(), carry(s, fg, r), 0.0, r)) return true;
+        if (r == 0.0 || rotation_ok(lift.back(), transit(s, fg, r), 0.0, r)) return true;
     }
     if (why) *why = "pad rotation in the air collides";
     return false;
@@ -330,13 +336,13 @@ bool MotionKit::plan_lift(int s, int fg, const Q &q_grasp, std::vector<Q> &lift,
 bool MotionKit::plan_insertion(int s, int fg, const Eigen::Vector3d &a, const Q &ref, Q &q_pre,
                                std::vector<Q> &insertion, std::vector<Q> &lower) {
     const StageGrasp &g = stages_[s]->feasible[fg];
-    const Moment mc = carry(s, fg, g.pad_rotation_rad);
+    const Moment mc = carry(s, fg, g.pad_rotation_rad), mt = transit(s, fg, g.pad_rotation_rad);
     const Eigen::Isometry3d T_ins = insert_pose(s, fg, a);
     const bool raised = !T_ins.isApprox(g.T_world_tcp_place, 0.0);
     std::vector<Q> sols;
     arm_.ik_all(pretarget_pose(s, fg, a), ref, sols);
     for (const Q &q : sols) {
-        if (!node_full(q, mc)) continue;
+        if (!node_full(q, mt)) continue;   // the transit ends here
         if (!line(q, T_ins, mc, insertion)) continue;
         lower.clear();
         if (raised && !line(insertion.back(), g.T_world_tcp_place, mc, lower)) continue;
@@ -463,7 +469,7 @@ void MotionKit::shortcut_stage(StagePlan &sp, ompl::RNG &rng) {
     sp.to_pick.assign(p.begin() + 1, p.end());
     p.assign(1, sp.lift.back());
     p.insert(p.end(), sp.to_place.begin(), sp.to_place.end());
-    shortcut(p, carry(sp.stage, sp.fg, g.pad_rotation_rad), rng);
+    shortcut(p, transit(sp.stage, sp.fg, g.pad_rotation_rad), rng);
     sp.to_place.assign(p.begin() + 1, p.end());
 }
 
@@ -508,7 +514,7 @@ void MotionKit::emit_stage(const StagePlan &sp, std::vector<Step> &out) const {
     out.push_back(event_step(Step::Pick, st.piece, st.k_from));
     out.push_back(line_step(sp.lift, sp.T_lift, p_.speed_approach_m_s, carry(s, fg, 0.0), "lift", WPF_CONTACT_START));
     if (r != 0.0) out.push_back(grip_step(w_cmd, r, "turn pads"));
-    if (!sp.to_place.empty()) out.push_back(joint_step(sp.to_place, carry(s, fg, r), "to place"));
+    if (!sp.to_place.empty()) out.push_back(joint_step(sp.to_place, transit(s, fg, r), "to place"));
     out.push_back(line_step(sp.insertion, sp.T_insert, p_.speed_approach_m_s, carry(s, fg, r), "insert",
                             sp.lower.empty() ? WPF_CONTACT_END : WPF_CONTACT_NONE));
     if (!sp.lower.empty())

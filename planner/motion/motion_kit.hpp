@@ -88,6 +88,7 @@ public:
 
     Moment reach(int s, int fg) const;               // fg < 0: hand fully open (tree growth)
     Moment carry(int s, int fg, double rot) const;
+    Moment transit(int s, int fg, double rot) const;   // carry through free space (Moment::transit)
     Moment leave(int s, int fg, double rot) const;
     Moment done() const;                             // everything placed, hand open
 

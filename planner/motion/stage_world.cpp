@@ -51,9 +51,10 @@ const ShapeSet &StageWorld::pieces(const Moment &m) const {
     return si.reach;
 }
 
-bool StageWorld::collides(const RobotPose &rp, const ShapeSet &set, double hand_margin, std::string *why) {
+bool StageWorld::collides(const RobotPose &rp, const ShapeSet &set, double hand_margin, double held_margin,
+                          std::string *why) {
     std::string hit;
-    if (set.intersects_any(rp.held, kHeldMargin, &hit)) {
+    if (set.intersects_any(rp.held, held_margin, &hit)) {
         if (why) *why = "held piece vs " + hit;
         return true;
     }
@@ -70,12 +71,12 @@ bool StageWorld::collides(const RobotPose &rp, const ShapeSet &set, double hand_
 
 bool StageWorld::static_ok(const Q &q, const Moment &m) {
     robot_.pose(q.data(), m.width_m, held(m), rp_);
-    return !robot_.self_collides(rp_) && !collides(rp_, static_, kHandMargin, nullptr);
+    return !robot_.self_collides(rp_) && !collides(rp_, static_, kHandMargin, kHeldMargin, nullptr);
 }
 
 bool StageWorld::full_ok(const Q &q, const Moment &m) {
     robot_.pose(q.data(), m.width_m, held(m), rp_);
-    return !robot_.self_collides(rp_) && !collides(rp_, static_, kHandMargin, nullptr) && !collides(rp_, pieces(m), hand_margin(m), nullptr);
+    return !robot_.self_collides(rp_) && !collides(rp_, static_, kHandMargin, kHeldMargin, nullptr) && !collides(rp_, pieces(m), hand_margin(m), held_margin(m), nullptr);
 }
 
 std::string StageWorld::explain(const Q &q, const Moment &m) {
@@ -83,8 +84,8 @@ std::string StageWorld::explain(const Q &q, const Moment &m) {
     std::string why;
     if (!ur_within_limits(robot_.model(), q.data())) return "joint limit";
     if (robot_.self_collides(rp_, 1e-6, &why)) return "self: " + why;
-    if (collides(rp_, static_, kHandMargin, &why)) return why;
-    if (collides(rp_, pieces(m), hand_margin(m), &why)) return why;
+    if (collides(rp_, static_, kHandMargin, kHeldMargin, &why)) return why;
+    if (collides(rp_, pieces(m), hand_margin(m), held_margin(m), &why)) return why;
     return "";
 }
 

@@ -23,7 +23,13 @@ namespace plan {
 
 constexpr double kArmMargin = -0.001;   // arm links: clearance demanded [m]
 constexpr double kHandMargin = -0.0005; // palm and fingers: clearance demanded [m]
-constexpr double kHeldMargin = 1e-5;    // held piece: tolerated penetration [m]
+constexpr double kHeldMargin = 1e-5;    // held piece on lift and insertion lines: tolerated penetration [m]
+// Held piece in transit (Moment::transit): clearance from the resting pieces
+// [m] (table and obstacles: kHeldMargin, they cannot be pushed). Issue 14
+// (vr_moved_3006): a transit that carried B with its bottom face level with
+// the structure's top (gap 0) dragged V, T and P 25 mm. Below
+// TaskOptions::place_lift_m (1 mm), so that a slide-in's pre-target keeps it.
+constexpr double kHeldTransitClearance_m = 0.0005;
 
 class StageWorld : public World {
 public:
@@ -48,7 +54,8 @@ public:
     const RobotModel &robot() const { return robot_; }
 
 private:
-    bool collides(const RobotPose &rp, const ShapeSet &set, double hand_margin, std::string *why);
+    bool collides(const RobotPose &rp, const ShapeSet &set, double hand_margin, double held_margin, std::string *why);
+    static double held_margin(const Moment &m) { return m.transit ? -kHeldTransitClearance_m : kHeldMargin; }
     double hand_margin(const Moment &m) const { return m.phase == Phase::Carry ? kHandMargin : open_hand_margin_; }
 
     const AssemblyTask &task_;

@@ -8,7 +8,9 @@
 //     runs it) and every line segment (straight TCP line) is free of
 //     collision at fine resolution against the scene as it is at that moment:
 //     arm links, palm and fingers, the held piece, the placed and unplaced
-//     pieces, the table and the obstacles, and the arm against itself;
+//     pieces, the table and the obstacles, and the arm against itself; on
+//     joint segments the held piece also keeps kHeldTransitGapM from the
+//     resting pieces;
 //   - at every pick the TCP through FK holds the piece at its declared pose
 //     by a valid parallel grasp (approach face exposed, pads on the outer faces
 //     of one cell row, grip width matching), and at every place the piece
@@ -53,6 +55,11 @@ using Eigen::Vector3d;
 // (a piece on the table, pads on a piece, a piece against its neighbour)
 // are contacts, not collisions.
 constexpr double kPenetrationTol = 1e-4;
+// On joint segments (transits) the held piece must keep a gap of at least
+// this from the resting pieces [m]: there face contact only
+// drags what it touches (issue 14, vr_moved_3006). The planner keeps 0.5 mm
+// at its samples; this bound is looser, for the samples between.
+constexpr double kHeldTransitGapM = 2e-4;
 constexpr double kPoseTolM = 1e-5;      // declared vs carried pose [m]
 constexpr double kPoseTolRad = 1e-5;    // [rad]
 constexpr double kSqueezeMinM = 0.001;  // close command at least this far below the grasp width [m]
@@ -235,6 +242,7 @@ struct Checker {
     double q[6];
     double width = 0.0, rot = 0.0;
     char held = 0;
+    bool in_transit = false;          // sampling a joint segment: the held piece keeps kHeldTransitGapM
     Isometry3d T_tcp_piece_at_rot0;   // held piece in the TCP frame, pad rotation 0
 
     // results
@@ -277,14 +285,16 @@ struct Checker {
         return T_world_base * kin::iso_from_rowmajor(T) * T_flange_tcp;
     }
 
-    std::vector<Solid> piece_solids(char name, const Isometry3d &pose, const std::string &label) const
+    // grow_m: each cell grown by this on every side (a gap demanded) [m].
+    std::vector<Solid> piece_solids(char name, const Isometry3d &pose, const std::string &label,
+                                    double grow_m = 0.0) const
     {
         std::vector<Solid> out;
         const part_t *p = &sc.part(name);
         for (int i = 0; i < p->num_cells; i++) {
             Vector3d c(p->cells[i][0], p->cells[i][1], p->cells[i][2]);
             Isometry3d T = pose * Eigen::Translation3d(sc.cube * c);
-            out.push_back(box_solid(label, T, Vector3d::Constant(sc.cube)));
+            out.push_back(box_solid(label, T, Vector3d::Constant(sc.cube + 2 * grow_m)));
         }
         return out;
     }
@@ -334,8 +344,12 @@ struct Checker {
         for (int i = 0; i < GRIPPER_NUM_BOXES; i++)
             hand.push_back(box_solid(gnames[i], T_tcp * kin::iso_from_rowmajor(gb[i].T),
                                      Vector3d(gb[i].size_m[0], gb[i].size_m[1], gb[i].size_m[2])));
-        std::vector<Solid> held_cells;
+        std::vector<Solid> held_cells, held_grown;
         if (held) held_cells = piece_solids(held, held_pose_world(qq), std::string("held piece ") + held);
+        if (held && in_transit)   // grown by the gap plus the contact tolerance: a gap below kHeldTransitGapM fails
+            held_grown = piece_solids(held, held_pose_world(qq), std::string("held piece ") + held + " (transit gap " +
+                                      std::to_string(kHeldTransitGapM * 1e3).substr(0, 3) + " mm)",
+                                      kHeldTransitGapM + kPenetrationTol);
 
         std::vector<Solid> world = statics;
         for (const auto &kv : pieces) {
@@ -362,6 +376,9 @@ struct Checker {
         for (const auto &h : hand)
             for (const auto &w : world)
                 if (clash(h, w)) return false;
+        for (const auto &c : held_grown)
+            for (size_t k = statics.size(); k < world.size(); k++)   // the pieces (world = statics, then pieces)
+                if (clash(c, world[k])) return false;
         for (const auto &c : held_cells) {
             for (const auto &w : world)
                 if (clash(c, w)) return false;
@@ -391,7 +408,10 @@ struct Checker {
         for (int s = 1; s <= n; s++) {
             double t = (double)s / n;
             for (int i = 0; i < 6; i++) qq[i] = from[i] + t * (to[i] - from[i]);
-            if (!check_config(qq, seg)) return false;
+            in_transit = true;
+            const bool free = check_config(qq, seg);
+            in_transit = false;
+            if (!free) return false;
         }
         return true;
     }
