@@ -335,9 +335,9 @@ static step_result_t grip_wait(exec_core_t *c, const exec_feedback_t *fb, const 
     if ((double)c->grip_ticks * c->dt > EXEC_GRIP_TIMEOUT_S) {
         exec_core_fault(c, EXEC_FAULT_GRIP, 0, UR5E_CAN_NODE_GRIPPER,
                         "segment %d (plan line %d): grip to %.4f m / %.4f rad not reached nor stalled within %g s "
-                        "(width %.4f m, status 0x%02x)",
+                        "(width %.4f m, rotation %.4f rad, status 0x%02x)",
                         c->seg, seg->line, seg->width_m, seg->rotation_rad, EXEC_GRIP_TIMEOUT_S, fb->grip_width_m,
-                        fb->grip_status);
+                        fb->grip_rotation_rad, fb->grip_status);
         return STEP_FAULT;
     }
     return STEP_CONTINUE;

@@ -66,4 +66,13 @@ p = L[i].split(); L[i] = " ".join(p[:3] + ["1"])' "not at the pose"
 # a truncated plan
 mutate truncated '
 L[:] = L[: len(L) // 2]' ""
+# issue 14: main's plan for vr_moved_3006 carried B in a transit with its bottom level with the
+# structure's top (gap 0); in physics it dragged V, T and P 25 mm and blew up. The regression
+# case's plan.wpf is the planner's plan since (kept clear), replayed by tests/regress.
+wreck=tests/regress/cases/vr_moved_3006
+out=$($chk "$wreck/scene.yaml" "$wreck/plan_wrecked.wpf" 2>&1); rc=$?
+if [ $rc -ne 0 ] && grep -q -- "held piece B (transit gap" <<<"$out"; then ok "rejects a transit that skims a placed piece"
+else bad "rejects a transit that skims a placed piece: rc=$rc, got: $(head -c 300 <<<"$out")"; fi
+if out=$($chk "$wreck/scene.yaml" "$wreck/plan.wpf" 2>&1); then ok "accepts the replanned vr_moved_3006"
+else bad "accepts the replanned vr_moved_3006: $out"; fi
 exit $((fails > 0))
