@@ -336,13 +336,13 @@ bool MotionKit::plan_lift(int s, int fg, const Q &q_grasp, std::vector<Q> &lift,
 bool MotionKit::plan_insertion(int s, int fg, const Eigen::Vector3d &a, const Q &ref, Q &q_pre,
                                std::vector<Q> &insertion, std::vector<Q> &lower) {
     const StageGrasp &g = stages_[s]->feasible[fg];
-    const Moment mc = carry(s, fg, g.pad_rotation_rad), mt = transit(s, fg, g.pad_rotation_rad);
+    const Moment mc = carry(s, fg, g.pad_rotation_rad);
     const Eigen::Isometry3d T_ins = insert_pose(s, fg, a);
     const bool raised = !T_ins.isApprox(g.T_world_tcp_place, 0.0);
     std::vector<Q> sols;
     arm_.ik_all(pretarget_pose(s, fg, a), ref, sols);
     for (const Q &q : sols) {
-        if (!node_full(q, mt)) continue;   // the transit ends here
+        if (!node_full(q, mc)) continue;   // the transit ends here, the insertion begins: touching allowed
         if (!line(q, T_ins, mc, insertion)) continue;
         lower.clear();
         if (raised && !line(insertion.back(), g.T_world_tcp_place, mc, lower)) continue;

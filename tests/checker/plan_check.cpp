@@ -396,6 +396,19 @@ struct Checker {
         return true;
     }
 
+    // The held piece keeps kHeldTransitGapM from every resting piece at qq.
+    bool transit_clear(const double qq[6])
+    {
+        const auto grown = piece_solids(held, held_pose_world(qq), "held", kHeldTransitGapM + kPenetrationTol);
+        for (const auto &kv : pieces) {
+            if (kv.first == held) continue;
+            for (const auto &w : piece_solids(kv.first, kv.second.pose, "piece"))
+                for (const auto &c : grown)
+                    if (overlap(c, w) > kPenetrationTol) return false;
+        }
+        return true;
+    }
+
     bool run_joint_path(const double *from, const double *to, int seg)
     {
         double dmax = 0;
@@ -405,13 +418,17 @@ struct Checker {
         // than ~1.2 m, so also keep TCP-scale motion per step below step_m * 20
         n = std::max(n, (int)std::ceil(dmax * 1.2 / (20 * step_m)));
         double qq[6];
+        bool cleared = false;
         for (int s = 1; s <= n; s++) {
             double t = (double)s / n;
             for (int i = 0; i < 6; i++) qq[i] = from[i] + t * (to[i] - from[i]);
-            in_transit = true;
+            // A transit may begin and end touching (lift top, pre-target of an insertion); once the
+            // held piece is clear of the pieces it must stay clear until the end.
+            in_transit = held && cleared && s < n;
             const bool free = check_config(qq, seg);
             in_transit = false;
             if (!free) return false;
+            if (held && !cleared) cleared = transit_clear(qq);
         }
         return true;
     }
