@@ -326,15 +326,18 @@ static step_result_t grip_wait(exec_core_t *c, const exec_feedback_t *fb, const 
     }
     /* Only feedback answering a SYNC at or after the first grip setpoint counts. */
     int current = fb->counter == c->grip_counter || ur5e_can_counter_after(fb->counter, c->grip_counter);
-    if (current && (fb->grip_status & (UR5E_CAN_GRIP_STATUS_REACHED | UR5E_CAN_GRIP_STATUS_STALLED)) &&
+    /* A stall ends a grip only once the pads finished turning (msgs/CAN_PROTOCOL.md section 4). */
+    int stalled_turned = (fb->grip_status & UR5E_CAN_GRIP_STATUS_STALLED) &&
+                         fabs(fb->grip_rotation_rad - seg->rotation_rad) <= UR5E_CAN_GRIP_ROT_AT_SETPOINT_RAD;
+    if (current && ((fb->grip_status & UR5E_CAN_GRIP_STATUS_REACHED) || stalled_turned) &&
         c->fsm.state == FSM_RUNNING)
         return STEP_DONE;
     if ((double)c->grip_ticks * c->dt > EXEC_GRIP_TIMEOUT_S) {
         exec_core_fault(c, EXEC_FAULT_GRIP, 0, UR5E_CAN_NODE_GRIPPER,
                         "segment %d (plan line %d): grip to %.4f m / %.4f rad not reached nor stalled within %g s "
-                        "(width %.4f m, status 0x%02x)",
+                        "(width %.4f m, rotation %.4f rad, status 0x%02x)",
                         c->seg, seg->line, seg->width_m, seg->rotation_rad, EXEC_GRIP_TIMEOUT_S, fb->grip_width_m,
-                        fb->grip_status);
+                        fb->grip_rotation_rad, fb->grip_status);
         return STEP_FAULT;
     }
     return STEP_CONTINUE;

@@ -71,4 +71,13 @@ L[i] = "release %.6f" % (float(L[i].split()[1]) + 0.001)' "away from pose"
 # a truncated plan
 mutate truncated '
 L[:] = L[: len(L) // 2]' ""
+# issue 14: main's plan for vr_moved_3006 carried B in a transit with its bottom level with the
+# structure's top (gap 0); in physics it dragged V, T and P 25 mm and blew up. The regression
+# case's plan.wpf is the planner's plan since (kept clear), replayed by tests/regress.
+wreck=tests/regress/cases/vr_moved_3006
+out=$($chk "$wreck/scene.yaml" "$wreck/plan_wrecked.wpf" 2>&1); rc=$?
+if [ $rc -ne 0 ] && grep -q -- "held piece B (transit gap" <<<"$out"; then ok "rejects a transit that skims a placed piece"
+else nok "rejects a transit that skims a placed piece: rc=$rc, got: $(head -c 300 <<<"$out")"; fi
+if out=$($chk "$wreck/scene.yaml" "$wreck/plan.wpf" 2>&1); then ok "accepts the replanned vr_moved_3006"
+else nok "accepts the replanned vr_moved_3006: $out"; fi
 tap_exit
