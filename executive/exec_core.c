@@ -120,7 +120,7 @@ static void enter_segment(exec_core_t *c, const exec_feedback_t *fb)
         break;
     }
     case WPF_SEG_GRIP:
-        c->grip_overlap = traj_grip_overlaps(c->plan, c->seg, c->held_piece != 0);
+        c->grip_overlap = wpf_grip_overlaps(c->plan, c->seg, c->held_piece != 0);
         c->sp.grip_width_m = s->width_m;
         c->sp.grip_rotation_rad = s->rotation_rad;
         c->sp.grip_force_n = EXEC_GRIP_FORCE_N;

@@ -109,10 +109,6 @@ int traj_line_pieces(traj_plan_t *tp, const wpf_plan_t *plan, int i, double leng
                      const double dq_ds_max[UR5E_DOF]);
 /* Sum of the new timing over the plan, and of the old one [s] (motion only). */
 void traj_totals(const traj_plan_t *tp, const wpf_plan_t *plan, double *new_s, double *old_s);
-/* Grip segment i runs during the next joint transit: that is a transit, the
- * hand is clear (at the start, or after a line or a joint segment) and
- * holds nothing; the fingers never close or open near a piece. */
-int traj_grip_overlaps(const wpf_plan_t *plan, int i, int holding);
 /* Estimated robot time of the plan's grips [s] (EXEC_GRIP_PREDICT_*): each
  * is waited for, an overlapped one only for what outlasts its transit. */
 double traj_grip_estimate(const traj_plan_t *tp, const wpf_plan_t *plan);

@@ -187,13 +187,6 @@ void traj_totals(const traj_plan_t *tp, const wpf_plan_t *plan, double *new_s, d
     }
 }
 
-int traj_grip_overlaps(const wpf_plan_t *plan, int i, int holding)
-{
-    const wpf_segment_t *sg = plan->segments;
-    return i + 1 < plan->num_segments && sg[i + 1].kind == WPF_SEG_JOINT && !holding &&
-           (i == 0 || sg[i - 1].kind == WPF_SEG_LINE || sg[i - 1].kind == WPF_SEG_JOINT);
-}
-
 /* Grip i's predicted duration alone [s], and what it adds to the robot time:
  * an overlapped grip only what outlasts the joint transit it runs in. */
 static void grip_cost(const traj_plan_t *tp, const wpf_plan_t *plan, int i, double *w, int holding, double *alone_s,
@@ -202,7 +195,7 @@ static void grip_cost(const traj_plan_t *tp, const wpf_plan_t *plan, int i, doub
     const wpf_segment_t *s = &plan->segments[i];
     *alone_s = fabs(s->width_m - *w) / EXEC_GRIP_PREDICT_M_S + EXEC_GRIP_PREDICT_SETTLE_S;
     *w = s->width_m;
-    *added_s = traj_grip_overlaps(plan, i, holding) ? fmax(0.0, *alone_s - tp->seg[i + 1].duration_s) : *alone_s;
+    *added_s = wpf_grip_overlaps(plan, i, holding) ? fmax(0.0, *alone_s - tp->seg[i + 1].duration_s) : *alone_s;
 }
 
 double traj_grip_estimate(const traj_plan_t *tp, const wpf_plan_t *plan)
@@ -272,7 +265,7 @@ int traj_timing_json(const traj_plan_t *tp, const wpf_plan_t *plan, char *buf, s
                     ts->transit_m_s, ts->zone_start_m, ts->zone_end_m, ts->zone_speed_m_s);
         if (s->kind == WPF_SEG_GRIP)
             jprintf(buf, cap, &len, ", \"stop_start\": true, \"stop_end\": true, \"grip_s\": %.6f, \"overlapped\": %s", alone,
-                    traj_grip_overlaps(plan, i, holding) ? "true" : "false");
+                    wpf_grip_overlaps(plan, i, holding) ? "true" : "false");
         jprintf(buf, cap, &len, "}%s\n", i + 1 < plan->num_segments ? "," : "");
     }
     jprintf(buf, cap, &len, "  ]\n}\n");

@@ -148,6 +148,7 @@ bool write_stats_json(const std::string &path, const RunFacts &f, const plan::Mo
     u("shortcut_removed", st.shortcut_removed);
     u("blend_stops", st.blend_stops);
     u("pregrasp_lines_as_joint", st.pregrasp_lines_as_joint);
+    u("openings_waited", st.openings_waited);
     u("prefilter_checks", st.prefilter_checks);
     u("broad", cs.broad_tests);
     u("narrow", cs.narrow_tests);

@@ -152,6 +152,12 @@ void wpf_tcp_transform(const wpf_plan_t *plan, double T_flange_tcp[16]);
 void wpf_line_target(const wpf_segment_t *seg, double T_base_tcp[16]);
 /* Name of a segment kind ("joint", "line", "grip", "pick", "place"). */
 const char *wpf_seg_kind_name(wpf_seg_kind_t kind);
+/* Grip segment i runs during the next joint segment instead of before it:
+ * that is a joint segment, the hand is clear (i is first, or follows a line
+ * or a joint segment) and holds nothing (holding: a pick without its place
+ * so far). The executive runs it so; the planner and plan_check check that
+ * joint segment at every width the fingers pass (FORMAT.md, `grip`). */
+int wpf_grip_overlaps(const wpf_plan_t *plan, int i, int holding);
 
 #ifdef __cplusplus
 }

@@ -199,3 +199,10 @@ int wpfp_parse_pose(parser_t *ps, const token_t *tok, int first, double p[3], do
                     WPF_QUAT_UNIT_TOL);
     return WPF_OK;
 }
+
+int wpf_grip_overlaps(const wpf_plan_t *plan, int i, int holding)
+{
+    const wpf_segment_t *sg = plan->segments;
+    return i >= 0 && i + 1 < plan->num_segments && sg[i].kind == WPF_SEG_GRIP && sg[i + 1].kind == WPF_SEG_JOINT &&
+           !holding && (i == 0 || sg[i - 1].kind == WPF_SEG_LINE || sg[i - 1].kind == WPF_SEG_JOINT);
+}

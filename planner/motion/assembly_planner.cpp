@@ -467,6 +467,7 @@ ob::PlannerStatus AssemblyPlanner::solve(const ob::PlannerTerminationCondition &
     for (StagePlan &sp : plans) {
         kit_.shortcut_stage(sp, rng_);
     }
+    for (size_t i = 0; i < plans.size(); ++i) kit_.check_open_overlap(plans[i], i ? &plans[i - 1] : nullptr);
     for (const StagePlan &sp : plans) kit_.emit_stage(sp, steps_);
     if (!home_path.empty())
         kit_.emit_home(plans.empty() ? home : plans.back().retreat.back(), home_path, fin, rng_, steps_);

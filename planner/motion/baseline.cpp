@@ -278,9 +278,10 @@ bool BaselinePlanner::solve(const Q &home, const ob::PlannerTerminationCondition
         failure_ = "return to home: time limit reached";
         return false;
     }
-    for (StagePlan &sp : plans) {
-        kit_.shortcut_stage(sp, rng_);
-        kit_.emit_stage(sp, steps_);
+    for (size_t i = 0; i < plans.size(); ++i) {
+        kit_.shortcut_stage(plans[i], rng_);
+        kit_.check_open_overlap(plans[i], i ? &plans[i - 1] : nullptr);
+        kit_.emit_stage(plans[i], steps_);
     }
     if (!home_path.empty()) kit_.emit_home(cur, home_path, fin, rng_, steps_);
     kit_.check_blends(home, steps_);

@@ -6,7 +6,7 @@ PLANNER_MOTION_SRCS := planner/motion/arm.cpp planner/motion/motion_kit.cpp plan
                        planner/motion/assembly_planner.cpp planner/motion/assembly_tree.cpp \
                        planner/motion/baseline.cpp \
                        planner/motion/plan_output.cpp planner/motion/profile.cpp \
-                       planner/motion/blend_check.cpp planner/motion/arm_check.cpp
+                       planner/motion/blend_check.cpp planner/motion/arm_check.cpp planner/motion/open_overlap.cpp
 LIB_PLANMOTION      := $(LIBDIR)/libplanmotion.a
 
 $(call objs,$(PLANNER_MOTION_SRCS)): EXTRA_CXXFLAGS := $(call pc_cflags,ompl eigen3 ccd yaml-cpp)

@@ -47,6 +47,7 @@ struct MotionStats {
     uint64_t shortcut_removed = 0;   // waypoints removed by shortcutting
     uint64_t blend_stops = 0;        // joint steps split where the executive's blend would collide
     uint64_t pregrasp_lines_as_joint = 0; // free lines to the pre-grasp run as a joint edge instead
+    uint64_t openings_waited = 0;         // openings not overlapped with the transit: fingers would touch
     uint64_t shortcut_checks = 0;    // edge checks spent by shortcutting (part of edge_checks)
     uint64_t prefilter_checks = 0;   // node + edge checks of the grasp prefilter and goal set (part of both)
     double path_length_before = 0.0; // joint path length before shortcutting [rad]

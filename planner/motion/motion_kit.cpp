@@ -568,6 +568,7 @@ void MotionKit::emit_stage(const StagePlan &sp, std::vector<Step> &out) const {
     const StageGrasp &g = st.feasible[fg];
     const double r = g.pad_rotation_rad;
     const double wo = open_width(s, fg), wc = close_width(s, fg);
+    if (sp.open_waits) out.push_back(grip_step(sp.open_from_m, 0.0, "hold: the opening waits"));
     out.push_back(grip_step(wo, 0.0, "open"));
     if (!sp.to_pick.empty()) out.push_back(joint_step(sp.to_pick, reach(s, fg), "to pick"));
     const Q &q_line0 = sp.to_pick.empty() ? sp.start : sp.to_pick.back();

@@ -70,6 +70,12 @@ struct StagePlan {
     Eigen::Isometry3d T_lift = Eigen::Isometry3d::Identity();     // TCP at the end of the lift (world)
     Eigen::Isometry3d T_insert = Eigen::Isometry3d::Identity();   // TCP at the end of the insertion line (world)
     Eigen::Isometry3d T_retreat = Eigen::Isometry3d::Identity();  // TCP at the end of the retreat (world)
+    // The opening to this stage's width runs during to_pick (the executive
+    // overlaps it) unless open_waits: then it is waited for at `start`,
+    // because the fingers between open_from_m and the opening touch
+    // something along the path (open_overlap.cpp).
+    bool open_waits = false;
+    double open_from_m = 0.0;          // the width the opening starts from [m]
 };
 
 class MotionKit {
@@ -184,6 +190,13 @@ public:
     // Shortcut both joint paths of a planned stage (to the pick, to the
     // place), each against the scene of its own phase (10b).
     void shortcut_stage(StagePlan &sp, ompl::RNG &rng);
+
+    // Whether the opening that the executive overlaps with the transit to
+    // the pick (after the previous retreat, or at the plan's start) keeps
+    // every width it passes free along that transit; sets sp.open_waits
+    // when not. prev: the stage before (nullptr for the first). After
+    // shortcut_stage, before emit_stage (open_overlap.cpp).
+    void check_open_overlap(StagePlan &sp, const StagePlan *prev);
 
     // The step sequence of a planned stage (see StagePlan), appended to out.
     void emit_stage(const StagePlan &sp, std::vector<Step> &out) const;

@@ -10,7 +10,8 @@
 //     arm links, palm and fingers, the held piece, the placed and unplaced
 //     pieces, the table and the obstacles, and the arm against itself; on
 //     joint segments the held piece also keeps kHeldTransitGapM from the
-//     resting pieces;
+//     resting pieces; a joint segment that a grip runs during
+//     (wpf_grip_overlaps) is free at every width the fingers pass;
 //   - at every pick the TCP through FK holds the piece at its declared pose
 //     by a valid parallel grasp (approach face exposed, pads on the outer faces
 //     of one cell row, grip width matching), and at every place the piece
@@ -63,6 +64,7 @@ constexpr double kPenetrationTol = 1e-4;
 constexpr double kHeldTransitGapM = 2e-4;
 constexpr double kPoseTolM = 1e-5;      // declared vs carried pose [m]
 constexpr double kPoseTolRad = 1e-5;    // [rad]
+constexpr double kSweepStepM = 0.002;   // widths checked while a grip runs during a joint segment [m]
 constexpr double kSqueezeMinM = 0.001;  // close command at least this far below the grasp width [m]
 constexpr double kSqueezeMaxM = 0.020;  // and at most this far [m]
 
@@ -244,6 +246,7 @@ struct Checker {
     double width = 0.0, rot = 0.0;
     char held = 0;
     bool in_transit = false;          // sampling a joint segment: the held piece keeps kHeldTransitGapM
+    double sweep_from = -1.0;         // >= 0: the grip just read runs during the next joint segment, from this width
     Isometry3d T_tcp_piece_at_rot0;   // held piece in the TCP frame, pad rotation 0
 
     // results
@@ -432,6 +435,29 @@ struct Checker {
             if (held && !cleared) cleared = transit_clear(qq);
         }
         return true;
+    }
+
+    // Joint segment sg with the fingers at each width from sweep_from to
+    // the grip's (kSweepStepM apart; the final width is the ordinary pass).
+    bool run_sweep(const wpf_segment_t &sg, int seg)
+    {
+        const double w_end = width;
+        const int n = (int)std::ceil(std::fabs(w_end - sweep_from) / kSweepStepM);
+        bool ok = true;
+        for (int k = 0; k < n && ok; k++) {
+            width = sweep_from + (w_end - sweep_from) * k / n;
+            double qa[6];
+            std::copy(q, q + 6, qa);
+            for (int w = 0; w < sg.num_waypoints && ok; w++) {
+                const double *to = plan.waypoints_rad[sg.first_waypoint + w];
+                ok = run_joint_path(qa, to, seg);
+                std::copy(to, to + 6, qa);
+            }
+            if (!ok) fail(where(seg) + ": the grip before it runs during this joint segment, and at opening " +
+                          std::to_string(width).substr(0, 6) + " m the hand collides (above)");
+        }
+        width = w_end;
+        return ok;
     }
 
     bool run_line(const wpf_segment_t &sg, int seg)
@@ -629,6 +655,8 @@ struct Checker {
             bool ok = true;
             switch (sg.kind) {
             case WPF_SEG_JOINT:
+                if (sweep_from >= 0.0) ok = run_sweep(sg, si);
+                sweep_from = -1.0;
                 for (int w = 0; w < sg.num_waypoints && ok; w++) {
                     const double *to = plan.waypoints_rad[sg.first_waypoint + w];
                     ok = run_joint_path(q, to, si);
@@ -651,6 +679,10 @@ struct Checker {
                     rot = sg.rotation_rad;
                     ok = check_config(q, si);
                     width = sg.width_m;
+                    // The executive runs this grip during the next joint
+                    // segment (wpf_grip_overlaps): that one is checked at
+                    // every width the fingers pass.
+                    if (wpf_grip_overlaps(&plan, si, held != 0) && old_width != sg.width_m) sweep_from = old_width;
                 }
                 break;
             case WPF_SEG_PICK: {

@@ -80,4 +80,18 @@ if [ $rc -ne 0 ] && grep -q -- "held piece B (transit gap" <<<"$out"; then ok "r
 else nok "rejects a transit that skims a placed piece: rc=$rc, got: $(head -c 300 <<<"$out")"; fi
 if out=$($chk "$wreck/scene.yaml" "$wreck/plan.wpf" 2>&1); then ok "accepts the replanned vr_moved_3006"
 else nok "accepts the replanned vr_moved_3006: $out"; fi
+# The opening the executive runs during a joint path (formation 2 seed 16,
+# release height 0.5 mm): the plan from before the planner checked every
+# width along it must be rejected; the planner's plan now waits for that
+# opening (openings_waited) and is accepted.
+case=tests/regress/cases/formation2_s16
+out=$($chk "$case/scene.yaml" "$case/plan_wrecked.wpf" 2>&1); rc=$?
+if [ $rc -ne 0 ] && grep -q -- "runs during this joint segment, and at opening" <<<"$out"; then
+  ok "rejects a joint path the fingers sweep through a piece while the hand opens"
+else nok "rejects a joint path the fingers sweep through a piece while the hand opens" "rc=$rc, got: $(head -c 300 <<<"$out")"; fi
+if "$build/bin/planner" "$case/scene.yaml" -o "$dir/f2s16.wpf" --seed 16 --stats-json "$dir/f2s16.json" \
+     2>"$dir/f2s16.log" && grep -q '"openings_waited": [1-9]' "$dir/f2s16.json" &&
+   out=$($chk "$case/scene.yaml" "$dir/f2s16.wpf" 2>&1); then
+  ok "the planner waits for that opening and the checker accepts its plan"
+else nok "the planner waits for that opening and the checker accepts its plan" "$(tail -n 1 "$dir/f2s16.log") $(grep -o '"openings_waited": [0-9]*' "$dir/f2s16.json") $out"; fi
 tap_exit

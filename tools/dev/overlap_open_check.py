@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """A plan for plan_check with each overlapped opening moved after its joint
 path: every grip that widens the open hand right before a joint path (the
-executive runs such a grip during the path, traj_grip_overlaps) goes after
+executive runs such a grip during the path, wpf_grip_overlaps) goes after
 that path, so the checker tests the path with the hand still at the width
 it starts at. The planner and plan_check test it only at the final width.
 

@@ -1,0 +1,51 @@
+// The opening the executive runs during a transit (issue 15, formation 2
+// seed 16): after a retreat, the grip to the next stage's opening is
+// overlapped with the joint path to the pick (executive/README.md, "a grip
+// followed by a joint transit, with the hand clear"). The path is planned at
+// the final opening, but the fingers pass every width between the release
+// width and it on the way: there a finger pushed the piece just placed.
+// Each width on the way is checked along the whole path; where one touches,
+// the opening is waited for where the stage starts instead. The retreat ends
+// where that opening is free in place (next_start_ok).
+#include "motion_kit.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace plan {
+
+namespace {
+constexpr double kOpenSweepStep_m = 0.002;   // width step of the sweep, under the finger thickness [m]
+}
+
+void MotionKit::check_open_overlap(StagePlan &sp, const StagePlan *prev) {
+    sp.open_waits = false;
+    // A pad turn back ("pads back", a grip) comes before the opening: the
+    // executive overlaps only a grip that follows a line, and waits here.
+    if (prev && stage(prev->stage).feasible[prev->fg].pad_rotation_rad != 0.0) return;
+    sp.open_from_m = prev ? open_width(prev->stage, prev->fg) : gripper_.width_max_m;
+    if (sp.to_pick.empty()) return;
+    const Moment m_open = reach(sp.stage, sp.fg);
+    const double w0 = sp.open_from_m, w1 = m_open.width_m;
+    const int n = (int)std::ceil(std::fabs(w1 - w0) / kOpenSweepStep_m);
+    std::vector<Q> path{sp.start};
+    path.insert(path.end(), sp.to_pick.begin(), sp.to_pick.end());
+    // k = n is the final opening, which the path was planned and shortcut at.
+    for (int k = 0; k < n; ++k) {
+        Moment m = m_open;
+        m.width_m = w0 + (w1 - w0) * k / n;
+        for (size_t i = 1; i < path.size(); ++i) {
+            if (!edge_full(path[i - 1], path[i], m)) {
+                sp.open_waits = true;
+                stats_.openings_waited++;
+                if (p_.verbose)
+                    std::fprintf(stderr, "  stage %d: the opening from %.4f m waits: at %.4f m edge %zu touches%s\n",
+                                 sp.stage, w0, m.width_m, i,
+                                 width_sweep_ok(sp.start, m_open, w0, w1) ? "" : " (and at the start: UNSAFE)");
+                return;
+            }
+        }
+    }
+}
+
+}  // namespace plan
