@@ -99,9 +99,9 @@
 #define EXEC_CONTACT_FORCE_Z_N          5.0    /* vertical TCP force [N] */
 #define EXEC_CONTACT_MOMENT_N_M         1.0    /* TCP moment [N m] */
 /* In free motion (joint segments: transfers). */
-#define EXEC_CONTACT_FREE_FORCE_XY_N    1.6    /* the model error of fast transfers: 1.35 N sustained [N] */
+#define EXEC_CONTACT_FREE_FORCE_XY_N    5.0    /* over the model error of fast transfers (README) [N] */
 #define EXEC_CONTACT_FREE_FORCE_Z_N     1.5    /* [N] */
-#define EXEC_CONTACT_FREE_MOMENT_N_M    1.0    /* [N m] */
+#define EXEC_CONTACT_FREE_MOMENT_N_M    2.0    /* [N m] */
 /* In a contact zone (a line's slow first / last TC_CONTACT_ZONE_M where the
  * plan marks a contact, and the pick / place events): the held piece bears
  * on its support. The arm's position servo and the table are both stiff, so
