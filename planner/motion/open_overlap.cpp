@@ -4,7 +4,7 @@
 // followed by a joint transit, with the hand clear"). The path is planned at
 // the final opening, but the fingers pass every width between the release
 // width and it on the way: there a finger pushed the piece just placed.
-// Each width on the way is checked along the whole path; where one touches,
+// The widths on the way are checked along the whole path; where one touches,
 // the opening is waited for where the stage starts instead. The retreat ends
 // where that opening is free in place (next_start_ok).
 #include "motion_kit.hpp"
@@ -13,10 +13,6 @@
 #include <cmath>
 
 namespace plan {
-
-namespace {
-constexpr double kOpenSweepStep_m = 0.002;   // width step of the sweep, under the finger thickness [m]
-}
 
 void MotionKit::check_open_overlap(StagePlan &sp, const StagePlan *prev) {
     sp.open_waits = false;
@@ -27,7 +23,9 @@ void MotionKit::check_open_overlap(StagePlan &sp, const StagePlan *prev) {
     if (sp.to_pick.empty()) return;
     const Moment m_open = reach(sp.stage, sp.fg);
     const double w0 = sp.open_from_m, w1 = m_open.width_m;
-    const int n = (int)std::ceil(std::fabs(w1 - w0) / kOpenSweepStep_m);
+    // Widths a finger thickness apart: each finger then moves half its
+    // thickness per step, so the boxes checked cover every position between.
+    const int n = (int)std::ceil(std::fabs(w1 - w0) / gripper_.finger_thickness_m);
     std::vector<Q> path{sp.start};
     path.insert(path.end(), sp.to_pick.begin(), sp.to_pick.end());
     // k = n is the final opening, which the path was planned and shortcut at.
