@@ -6,11 +6,12 @@
 // width and it on the way: there a finger pushed the piece just placed.
 // The widths on the way are checked along the whole path; where one touches,
 // the opening is waited for where the stage starts instead. The retreat ends
-// where that opening is free in place (next_start_ok).
+// where that opening is free in place (next_start_ok), and a stage refuses a
+// grasp whose opening collides where it starts (AssemblyPlanner::grasp_part).
 #include "motion_kit.hpp"
 
-#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace plan {
 
@@ -37,9 +38,8 @@ void MotionKit::check_open_overlap(StagePlan &sp, const StagePlan *prev) {
                 sp.open_waits = true;
                 stats_.openings_waited++;
                 if (p_.verbose)
-                    std::fprintf(stderr, "  stage %d: the opening from %.4f m waits: at %.4f m edge %zu touches%s\n",
-                                 sp.stage, w0, m.width_m, i,
-                                 width_sweep_ok(sp.start, m_open, w0, w1) ? "" : " (and at the start: UNSAFE)");
+                    std::fprintf(stderr, "  stage %d: the opening from %.4f m waits: at %.4f m edge %zu touches\n",
+                                 sp.stage, w0, m.width_m, i);
                 return;
             }
         }

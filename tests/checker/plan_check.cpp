@@ -437,6 +437,18 @@ struct Checker {
         return true;
     }
 
+    // Joint segment sg through its waypoints from qs, which follows it
+    // (up to the first waypoint that is not free).
+    bool run_joint_segment(const wpf_segment_t &sg, int seg, double qs[6])
+    {
+        for (int w = 0; w < sg.num_waypoints; w++) {
+            const double *to = plan.waypoints_rad[sg.first_waypoint + w];
+            if (!run_joint_path(qs, to, seg)) return false;
+            std::copy(to, to + 6, qs);
+        }
+        return true;
+    }
+
     // Joint segment sg with the fingers at each width from sweep_from to
     // the grip's (kSweepStepM apart; the final width is the ordinary pass).
     bool run_sweep(const wpf_segment_t &sg, int seg)
@@ -448,11 +460,7 @@ struct Checker {
             width = sweep_from + (w_end - sweep_from) * k / n;
             double qa[6];
             std::copy(q, q + 6, qa);
-            for (int w = 0; w < sg.num_waypoints && ok; w++) {
-                const double *to = plan.waypoints_rad[sg.first_waypoint + w];
-                ok = run_joint_path(qa, to, seg);
-                std::copy(to, to + 6, qa);
-            }
+            ok = run_joint_segment(sg, seg, qa);
             if (!ok) fail(where(seg) + ": the grip before it runs during this joint segment, and at opening " +
                           std::to_string(width).substr(0, 6) + " m the hand collides (above)");
         }
@@ -657,11 +665,7 @@ struct Checker {
             case WPF_SEG_JOINT:
                 if (sweep_from >= 0.0) ok = run_sweep(sg, si);
                 sweep_from = -1.0;
-                for (int w = 0; w < sg.num_waypoints && ok; w++) {
-                    const double *to = plan.waypoints_rad[sg.first_waypoint + w];
-                    ok = run_joint_path(q, to, si);
-                    if (ok) std::copy(to, to + 6, q);
-                }
+                ok = ok && run_joint_segment(sg, si, q);
                 break;
             case WPF_SEG_LINE:
                 ok = run_line(sg, si);
