@@ -26,6 +26,7 @@ CAN_MTU = 16
 CANFD_MTU = 72
 N_A2B = 600
 N_B2A = 60
+N_CLOSE = 200
 DROP_PCT = 20.0
 
 failures = 0
@@ -68,13 +69,12 @@ def reader(sock, out, stop):
         out.append(data)
 
 
-def run_gateway(seed, tmp, tag):
+def start_gateway(tmp, tag, fault_args):
+    """canfault between two socketpairs, once it says it is ready: (process, a's end, b's end, its log)."""
     a_ext, a_gw = socket.socketpair(socket.AF_UNIX, socket.SOCK_SEQPACKET)
     b_ext, b_gw = socket.socketpair(socket.AF_UNIX, socket.SOCK_SEQPACKET)
-    stats = os.path.join(tmp, "%s.stats" % tag)
     ready = os.path.join(tmp, "%s.ready" % tag)
-    cmd = [CANFAULT, "-a", "fd:%d" % a_gw.fileno(), "-b", "fd:%d" % b_gw.fileno(), "--seed", str(seed),
-           "--dir", "a2b", "--drop", str(DROP_PCT), "--stats", stats, "--ready", ready]
+    cmd = [CANFAULT, "-a", "fd:%d" % a_gw.fileno(), "-b", "fd:%d" % b_gw.fileno(), "--ready", ready] + fault_args
     err = open(os.path.join(tmp, "%s.log" % tag), "w+")
     p = subprocess.Popen(cmd, pass_fds=[a_gw.fileno(), b_gw.fileno()], stderr=err)
     a_gw.close()
@@ -82,6 +82,13 @@ def run_gateway(seed, tmp, tag):
     t0 = time.monotonic()
     while not os.path.exists(ready) and p.poll() is None and time.monotonic() - t0 < 10:
         time.sleep(0.01)
+    return p, a_ext, b_ext, err
+
+
+def run_gateway(seed, tmp, tag):
+    stats = os.path.join(tmp, "%s.stats" % tag)
+    p, a_ext, b_ext, err = start_gateway(tmp, tag, ["--seed", str(seed), "--dir", "a2b", "--drop", str(DROP_PCT),
+                                                    "--stats", stats])
     got_b, got_a = [], []
     stop = threading.Event()
     threads = [threading.Thread(target=reader, args=(b_ext, got_b, stop)),
@@ -112,6 +119,34 @@ def run_gateway(seed, tmp, tag):
     a_ext.close()
     b_ext.close()
     return rc, kv, [unpack(d) for d in got_b], [unpack(d) for d in got_a], log
+
+
+def closing_side(tmp):
+    """Side a sends N_CLOSE frames at once and closes, as the executive does at
+    its end; with every frame reordered (held until the next one) the last is
+    still held when a hangs up. Returns (rc, frames read at b until its EOF)."""
+    p, a_ext, b_ext, _ = start_gateway(tmp, "close", ["--seed", "3", "--dir", "a2b", "--reorder", "100",
+                                                      "--hold-ms", "10000"])
+    for i in range(N_CLOSE):   # more than one wake-up's drain, queued before canfault reads
+        a_ext.send(frame(0x701, i))
+    a_ext.close()
+    got = []
+    b_ext.settimeout(10)
+    try:
+        while True:
+            d = b_ext.recv(256)
+            if not d:
+                break
+            got.append(unpack(d))
+    except socket.timeout:
+        pass
+    try:
+        rc = p.wait(10)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        rc = p.wait()
+    b_ext.close()
+    return rc, got
 
 
 def main():
@@ -145,6 +180,12 @@ def main():
             "rc %d, %d vs %d frames" % (rc2, len(got_b2), len(got_b)))
         res(rc3 == 0 and got_b3 != got_b and len(got_b3) > 0, "another seed drops other frames",
             "rc %d, identical output" % rc3)
+
+        rc, got = closing_side(tmp)
+        seqs = sorted(s for (_, _, s) in got)
+        res(rc == 0 and seqs == list(range(N_CLOSE)),
+            "a peer that closes: its last %d frames (the last one held by --reorder) all reach the other side, "
+            "then canfault ends" % N_CLOSE, "rc %d, %d of %d arrived" % (rc, len(got), N_CLOSE))
 
     for spec, want in (("fd:x", "canfault: -a fd:x: expected fd:N with N a file descriptor number"),
                        ("fd:99999", "canfault: -a fd:99999: not an open socket: getsockopt(SO_TYPE): ")):

@@ -304,6 +304,18 @@ static int run_timers(gateway_t *g, const options_t *o)
     return 0;
 }
 
+/* The gateway stops (a peer closed): what a stall or a reorder still holds
+ * goes out first, as the frames the closing side sent last (the executive's
+ * end of plan) must reach the other side. */
+static int flush_held(gateway_t *g, const options_t *o)
+{
+    if (g->stall_until_ns != 0) g->stall_until_ns = now_ns();   /* ends the stall: run_timers releases its queue */
+    if (run_timers(g, o) != 0) return -1;
+    for (int d = 0; d < NUM_DIRS; d++)
+        if (release_held(g, o, d) != 0) return -1;
+    return 0;
+}
+
 static int next_timeout_ms(const gateway_t *g, const options_t *o)
 {
     int64_t t = now_ns(), next = t + 100000000LL;   /* at least every 100 ms (signals) */
@@ -554,8 +566,9 @@ int main(int argc, char **argv)
                 peer_closed = 1;
             }
             if (!(pfd[d].revents & POLLIN)) continue;
-            /* Bounded drain per wake-up so that one side cannot starve the other. */
-            for (int k = 0; k < 64; k++) {
+            /* Bounded drain per wake-up so that one side cannot starve the
+             * other; a closed link is read to its end, nothing follows it. */
+            for (int k = 0; hup || k < 64; k++) {
                 struct can_frame f;
                 char why[CAN_LINK_WHY_BYTES];
                 can_link_rx_t r = can_link_recv(g->fd[d], o.ifname[d], &f, &g->st[d].rx_dropped_kernel, why, sizeof why);
@@ -577,7 +590,11 @@ int main(int argc, char **argv)
                 }
             }
         }
-        if (rc != 0 || peer_closed) break;
+        if (rc != 0) break;
+        if (peer_closed) {
+            if (flush_held(g, &o) != 0) rc = 1;
+            break;
+        }
         if (run_timers(g, &o) != 0) {
             rc = 1;
             break;
