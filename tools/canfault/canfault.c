@@ -574,7 +574,12 @@ int main(int argc, char **argv)
                 can_link_rx_t r = can_link_recv(g->fd[d], o.ifname[d], &f, &g->st[d].rx_dropped_kernel, why, sizeof why);
                 if (r == CAN_LINK_RX_NONE) break;
                 if (r == CAN_LINK_RX_RESET) continue;   /* fd link: the queued frames follow */
-                if (r < 0 && hup) break;   /* the end of the closed link */
+                /* The end of a closed link (also when it closed after this
+                 * wake-up's poll): nothing follows it. */
+                if (r == CAN_LINK_RX_CLOSED) {
+                    peer_closed = 1;
+                    break;
+                }
                 if (r < 0) {
                     fprintf(stderr, "canfault: %s %s\n", d == DIR_A2B ? "-a" : "-b", why);
                     rc = 1;
